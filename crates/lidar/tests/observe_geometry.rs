@@ -614,6 +614,47 @@ fn polar_and_reference(s: &Scan, p: Isometry3<f64>, bins: u32) -> (Observation, 
 }
 
 #[test]
+fn polar_free_space_stops_at_the_first_obstacle_of_its_azimuth() {
+    // A low obstacle (a car, 0.3–1.4 m above ground) at 8 m and ground returns
+    // beyond it, on the same azimuths (seen over its roof): the polar method
+    // traces free space up to the obstacle only; the ground returns behind it
+    // still mark their own cells free; the per-return reference marks the
+    // cells right behind the obstacle free along the rays over it.
+    let mut s = Scan::default();
+    s.ground_fan(degs(-10.0, 10.0, 0.25), 3.0, 7.5);
+    for a in degs(-10.0, 10.0, 0.25) {
+        let (sn, c) = a.to_radians().sin_cos();
+        for hgt in [0.3, 0.8, 1.4] {
+            s.add(Vec3::new(8.0 * c, 8.0 * sn, -SENSOR_H + hgt), false, 0);
+        }
+        s.add(Vec3::new(30.0 * c, 30.0 * sn, -SENSOR_H), true, 40);
+    }
+    let (polar, reference) = polar_and_reference(&s, pose(0.0, 0.0, 0.0), 1440);
+    let g = &polar.grid;
+    for d in [4.0, 6.0, 7.5] {
+        assert_eq!(
+            at(g, d, 0.1),
+            FocalSet::F,
+            "free before the obstacle at {d} m"
+        );
+    }
+    assert_eq!(at(g, 8.0 + 0.05, 0.1), FocalSet::O, "the obstacle");
+    for d in [9.0, 12.0, 20.0, 29.0] {
+        assert_eq!(at(g, d, 0.1), FocalSet::THETA, "unknown behind it at {d} m");
+        assert_eq!(
+            at(&reference.grid, d, 0.1),
+            FocalSet::F,
+            "reference: free over it at {d} m"
+        );
+    }
+    assert_eq!(
+        at(g, 30.0 + 0.05, 0.1),
+        FocalSet::F,
+        "the ground return behind it"
+    );
+}
+
+#[test]
 fn polar_equals_reference_with_one_return_per_bin() {
     // One return per azimuth bin, at the bin centre, mixed kinds and ranges.
     let bins = 720u32;

@@ -163,7 +163,9 @@ fn kitti_scans_become_sane_observation_grids() {
             g.height(),
             s.rays
         );
-        assert!(free > 50_000, "free cells {free}");
+        // Free space stops at each azimuth's first obstacle: 49 971–54 734
+        // free cells on scans 0–5 (97 511 with rays over obstacles).
+        assert!(free > 40_000, "free cells {free}");
         assert!(occ > 3_000, "occupied cells {occ}");
         // The ego footprint (4.8 m × 1.9 m ≈ 228 cells at 0.2 m) is D, at the sensor.
         assert!(d >= 200);
@@ -253,17 +255,29 @@ fn consecutive_frames_agree_on_static_structure() {
     assert!(shifted < 0.5 * worst.0);
 }
 
+/// The polar approximation against the per-return reference where they mean
+/// the same thing: with the obstacle band lifted out of reach (every non-ground
+/// return then gives a ray and no hit), each bin traces its farthest return in
+/// both. With obstacles, polar free space stops at a bin's first obstacle on
+/// purpose (see `free_space.rs`; checked by `observe_geometry.rs`).
 #[test]
 fn polar_free_space_matches_the_per_return_reference_on_kitti() {
     let Some(k) = load() else { return };
+    let no_obstacles = SensorConfig {
+        height_band: cogrid_lidar::observe::HeightBand {
+            min: 100.0,
+            max: 200.0,
+        },
+        ..SensorConfig::default()
+    };
     for i in [0usize, 3] {
-        let polar = project(&k, i, SensorConfig::default(), None);
+        let polar = project(&k, i, no_obstacles.clone(), None);
         let reference = project(
             &k,
             i,
             SensorConfig {
                 free_space: FreeSpaceMode::PerPoint,
-                ..SensorConfig::default()
+                ..no_obstacles.clone()
             },
             None,
         );

@@ -72,8 +72,9 @@ impl Default for HeightBand {
 pub enum FreeSpaceMode {
     /// No free-space rays: only ground returns give F.
     Off,
-    /// One 2-D traversal per azimuth bin, towards that bin's farthest
-    /// ray-giving return (the default; see [`crate::observe::free_space`]).
+    /// One 2-D traversal per azimuth bin, towards that bin's nearest in-band
+    /// obstacle return, or its farthest ray-giving return when it has no
+    /// obstacle (the default; see [`crate::observe::free_space`]).
     #[default]
     Polar,
     /// One 2-D traversal per return (the reference; slow on dense scans).

@@ -9,25 +9,33 @@
 //!
 //! **Polar approximation** ([`FreeSpaceMode::Polar`], the default): the
 //! returns are binned by azimuth (`B` equal bins around the sensor); per bin,
-//! only the *farthest* ray-giving return's segment is traced, with the very
-//! same start, end and traversal as the reference. So:
+//! one return's segment is traced, with the very same start, end and
+//! traversal as the reference: the bin's *nearest in-band obstacle* return if
+//! it has one, else its *farthest* ray-giving return (ground or below-band).
+//! Free space stops at the first obstacle of its azimuth: a beam that passes
+//! over a parked car and lands on the ground behind it says nothing about the
+//! car's cells inside the height band, and a 2-D traversal cannot tell the
+//! heights apart (the ground return itself still gives its own cell F). So:
 //!
 //! * the polar free set is a **subset** of the reference free set (it traces
 //!   some of the reference's rays, exactly) — it never invents free space, and
 //!   hits are identical in both modes;
-//! * what it misses are cells crossed only by a nearer return's ray of a bin
-//!   and by no bin's farthest ray. Rays of one bin fan out by at most
+//! * what it misses are (a) cells beyond a bin's first obstacle that the
+//!   reference marks free along rays passing over the obstacle — on purpose,
+//!   see above — and (b) cells crossed only by a nearer return's ray of a bin
+//!   and by no bin's traced ray. Rays of one bin fan out by at most
 //!   `range · 2π/B`; with the default `B = ⌈2π · max_range / r⌉` that is at most
-//!   one cell at full reach, so misses are confined to the one-cell fringe of
-//!   each bin's farthest ray. The tests bound the loss on real KITTI scans and
-//!   check equality where each bin holds one return.
+//!   one cell at full reach, so (b) is confined to the one-cell fringe of the
+//!   traced rays. The tests bound the loss on real KITTI scans and check
+//!   equality where each bin holds one return.
 //!
 //! Cost: one traversal per bin (≤ `B`, a few thousand) instead of one per return.
 
 use std::f32::consts::PI;
 
-/// The farthest ray-giving return of each azimuth bin: its offset from the
-/// sensor (window-local cell units).
+/// The traced return of each azimuth bin (the one with the largest key: see
+/// the module doc and the caller's key), as its offset from the sensor
+/// (window-local cell units).
 pub(crate) struct PolarBins {
     bins: Vec<BinRay>,
     scale: f32,
@@ -35,7 +43,10 @@ pub(crate) struct PolarBins {
 
 #[derive(Clone, Copy)]
 pub(crate) struct BinRay {
-    /// Squared horizontal range, clipped at the reach (cell units²); 0 = empty bin.
+    /// Rank of the return (largest is traced); 0 = empty bin. Ground and
+    /// below-band returns: squared range clipped at the reach (cell units²);
+    /// in-band obstacles: `2·reach² + 1 − range²`, above every ground key, the
+    /// nearer obstacle the larger.
     pub key: f32,
     /// Offset of the return from the sensor, x (cell units).
     pub dx: f32,

@@ -416,6 +416,7 @@ impl Projector {
         });
         let (band_min, band_max) = (cfg.height_band.min, cfg.height_band.max);
         let (min2, max2) = (l.min_c * l.min_c, l.max_c * l.max_c);
+        let obstacle_key = 2.0 * max2 + 1.0;
         let (w, wf, hf) = (canvas.w, canvas.w as f32, canvas.h as f32);
         let mut st = ObservationStats::default();
         // Polar mode: ray-giving returns are binned in a second, tight loop.
@@ -474,7 +475,17 @@ impl Projector {
                 st.below_band += 1;
             }
             match MODE {
-                MODE_POLAR => rays.push([dx, dy, d2.min(max2)]),
+                MODE_POLAR => {
+                    // An in-band obstacle outranks every ground or below-band
+                    // return of its bin, and the nearer obstacle the farther one.
+                    let obstacle = !is_ground && hgt >= band_min && d2 <= max2;
+                    let key = if obstacle {
+                        obstacle_key - d2
+                    } else {
+                        d2.min(max2)
+                    };
+                    rays.push([dx, dy, key])
+                }
                 MODE_PER_POINT => {
                     st.rays += 1;
                     trace::<GRADED>(l, dx, dy, canvas);
