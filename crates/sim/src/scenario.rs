@@ -20,7 +20,7 @@ pub struct Scenario {
     pub rate_hz: f64,
     /// Sequence length (s); frames are `k / rate_hz` for `k < round(duration · rate)`.
     pub duration_s: f64,
-    /// Key frames of the truth (as a human would label them): every N frames.
+    /// Key frames of the truth (as a human would label them): every N frames, and the last frame.
     pub keyframe_every: usize,
     /// Ground surface.
     pub ground: Ground,

@@ -267,12 +267,16 @@ impl Simulator {
         }
     }
 
-    /// Truth boxes of the key frames (every `keyframe_every` frames, from 0).
+    /// Truth boxes of the key frames: every `keyframe_every` frames from 0,
+    /// and the last frame (as a labeller closes a sequence), so that
+    /// interpolated truth covers every frame.
     pub fn keyframes(&self) -> Vec<FrameTruth> {
-        (0..self.frame_count())
-            .step_by(self.scenario.keyframe_every)
-            .map(|k| self.truth(k))
-            .collect()
+        let n = self.frame_count();
+        let mut keys: Vec<usize> = (0..n).step_by(self.scenario.keyframe_every).collect();
+        if n > 0 && keys.last() != Some(&(n - 1)) {
+            keys.push(n - 1);
+        }
+        keys.into_iter().map(|k| self.truth(k)).collect()
     }
 
     /// Every road-user box at time `t` (s), frame or not.

@@ -3,7 +3,7 @@
 //! reading the truth files back.
 //!
 //! `<dir>/truth/`: `boxes.csv` (`frame,time,id,class,x,y,heading,length,width,moving`,
-//! every frame), `keyframes.csv` (same columns, every `keyframe_every` frames),
+//! every frame), `keyframes.csv` (same columns, every `keyframe_every` frames and the last),
 //! `roi.json` (`{"polygon": [[x, y], ...]}`), `static_objects.csv`
 //! (`id,class,x,y,heading,length,width,present_from,present_to`), and
 //! `scenario.toml` (the scenario that made it). Numbers are printed in the

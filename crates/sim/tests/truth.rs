@@ -225,8 +225,14 @@ fn default_scenario_is_paper_like_and_collision_free() {
         .max()
         .unwrap();
     assert!(busiest >= 10, "at most {busiest} road users at once");
-    // Key frames every 10 frames.
-    assert_eq!(sim.keyframes().len(), 50);
+    // Key frames every 10 frames, and the last one.
+    let keys: Vec<u64> = sim.keyframes().iter().map(|f| f.frame as u64).collect();
+    assert_eq!(keys.len(), 51);
+    assert_eq!(
+        keys[..50],
+        (0..50).map(|k| 10 * k).collect::<Vec<u64>>()[..]
+    );
+    assert_eq!(keys[50], 499);
 }
 
 #[test]
