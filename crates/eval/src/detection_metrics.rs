@@ -103,8 +103,10 @@ pub struct FrameRow {
     pub frame: u64,
     /// Truth positions evaluated.
     pub truth: usize,
-    /// Detections evaluated.
+    /// Detections evaluated (those matched to ignored truth included).
     pub detections: usize,
+    /// Detections matched to ignored truth: neither true nor false positives.
+    pub ignored: usize,
     /// Counts and scores of this frame alone.
     #[serde(flatten)]
     pub scores: Scores,
@@ -159,21 +161,51 @@ impl DetectionAccumulator {
         truth: &[[f64; 2]],
         detections: &[[f64; 2]],
     ) -> Result<&FrameRow, EvalError> {
+        self.add_frame_ignoring(frame, truth, &[], detections)
+    }
+
+    /// As [`DetectionAccumulator::add_frame`], with "don't care" truth: objects
+    /// that may or may not be detected (KITTI's DontCare). The assignment runs
+    /// on `truth` and `ignored` together; a detection matched to an ignored
+    /// object counts for nothing, an unmatched ignored object is no false
+    /// negative. So an object detected near both a real and an ignored one is
+    /// still matched by distance, never dropped beforehand.
+    ///
+    /// ```
+    /// use cogrid_eval::{DetectionAccumulator, Gate};
+    /// let mut acc = DetectionAccumulator::new(Gate::default()).unwrap();
+    /// // truth at 0, an ignored parked car at 10; detections at 0.3, 10.4 and 30
+    /// let row = acc.add_frame_ignoring(0, &[[0.0, 0.0]], &[[10.0, 0.0]],
+    ///     &[[0.3, 0.0], [10.4, 0.0], [30.0, 0.0]]).unwrap();
+    /// assert_eq!((row.scores.tp, row.scores.fp, row.scores.fn_, row.ignored), (1, 1, 0, 1));
+    /// ```
+    pub fn add_frame_ignoring(
+        &mut self,
+        frame: u64,
+        truth: &[[f64; 2]],
+        ignored: &[[f64; 2]],
+        detections: &[[f64; 2]],
+    ) -> Result<&FrameRow, EvalError> {
         check_points(truth, "truth", Some(frame))?;
+        check_points(ignored, "ignored truth", Some(frame))?;
         check_points(detections, "detection", Some(frame))?;
-        let a = assign(truth, detections, self.gate)?;
+        let all: Vec<[f64; 2]> = truth.iter().chain(ignored).copied().collect();
+        let a = assign(&all, detections, self.gate)?;
+        let real = |t: usize| t < truth.len();
+        let matched_real = a.matches.iter().filter(|m| real(m.truth));
         let c = Counts {
-            tp: a.matches.len(),
+            tp: matched_real.clone().count(),
             fp: a.unmatched_detections.len(),
-            fn_: a.unmatched_truth.len(),
+            fn_: a.unmatched_truth.iter().filter(|&&t| real(t)).count(),
         };
-        let dsum: f64 = a.matches.iter().map(|m| m.distance).sum();
+        let dsum: f64 = matched_real.map(|m| m.distance).sum();
         self.total += c;
         self.distance_sum += dsum;
         self.rows.push(FrameRow {
             frame,
             truth: truth.len(),
             detections: detections.len(),
+            ignored: a.matches.len() - c.tp,
             scores: Scores::new(c, dsum),
         });
         Ok(self.rows.last().expect("just pushed"))

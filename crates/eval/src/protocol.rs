@@ -49,6 +49,22 @@ impl Protocol {
         self.add_points(acc, frame, &objects, &truth)
     }
 
+    /// As [`Protocol::add_frame`], with "don't care" truth `ignored` (see
+    /// [`DetectionAccumulator::add_frame_ignoring`]); the ROI filters it as it
+    /// filters the truth.
+    pub fn add_frame_ignoring(
+        &self,
+        acc: &mut DetectionAccumulator,
+        frame: u64,
+        objects: &[Object],
+        truth: &[TruthBox],
+        ignored: &[TruthBox],
+    ) -> Result<(), EvalError> {
+        let centres = |b: &[TruthBox]| b.iter().map(|b| [b.x, b.y]).collect::<Vec<_>>();
+        let objects: Vec<[f64; 2]> = objects.iter().map(|o| [o.x, o.y]).collect();
+        self.add_points_ignoring(acc, frame, &objects, &centres(truth), &centres(ignored))
+    }
+
     /// As [`Protocol::add_frame`], for bare centres (ENU m): e.g. static objects
     /// of a background map against static truth, as one "frame".
     pub fn add_points(
@@ -58,16 +74,31 @@ impl Protocol {
         objects: &[[f64; 2]],
         truth: &[[f64; 2]],
     ) -> Result<(), EvalError> {
+        self.add_points_ignoring(acc, frame, objects, truth, &[])
+    }
+
+    /// As [`Protocol::add_points`], with "don't care" truth `ignored`.
+    pub fn add_points_ignoring(
+        &self,
+        acc: &mut DetectionAccumulator,
+        frame: u64,
+        objects: &[[f64; 2]],
+        truth: &[[f64; 2]],
+        ignored: &[[f64; 2]],
+    ) -> Result<(), EvalError> {
         // check before filtering: a NaN is never inside an ROI, and must not vanish silently
         check_points(objects, "object", Some(frame))?;
         check_points(truth, "truth", Some(frame))?;
+        check_points(ignored, "ignored truth", Some(frame))?;
         let inside = |p: &&[f64; 2]| self.roi.as_ref().is_none_or(|r| r.contains(p[0], p[1]));
         let objects: Vec<[f64; 2]> = objects.iter().filter(inside).copied().collect();
-        let truth: Vec<[f64; 2]> = match self.roi_mode {
-            RoiMode::Both => truth.iter().filter(inside).copied().collect(),
-            RoiMode::ObjectsOnly => truth.to_vec(),
+        let keep = |t: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            match self.roi_mode {
+                RoiMode::Both => t.iter().filter(inside).copied().collect(),
+                RoiMode::ObjectsOnly => t.to_vec(),
+            }
         };
-        acc.add_frame(frame, &truth, &objects)?;
+        acc.add_frame_ignoring(frame, &keep(truth), &keep(ignored), &objects)?;
         Ok(())
     }
 

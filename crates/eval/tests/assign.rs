@@ -276,3 +276,47 @@ proptest! {
         prop_assert!(r.total.tp <= nt.min(nd));
     }
 }
+
+#[test]
+fn ignored_truth_is_matched_by_distance_not_dropped_beforehand() {
+    // A real car at 0 m and an ignored parked car at 3 m; one detection at
+    // 1.4 m (nearer the real car) and one at 2.9 m (on the parked car). The
+    // joint assignment pairs real–1.4 and ignored–2.9: 1 TP, nothing else.
+    // Dropping detections within the gate of the ignored car first would lose
+    // the real car's detection (1.6 m from the parked car): 0 TP, 1 FN.
+    let mut acc = DetectionAccumulator::new(Gate::default()).unwrap();
+    let row = acc
+        .add_frame_ignoring(0, &[[0.0, 0.0]], &[[3.0, 0.0]], &[[1.4, 0.0], [2.9, 0.0]])
+        .unwrap();
+    assert_eq!(
+        (row.scores.tp, row.scores.fp, row.scores.fn_, row.ignored),
+        (1, 0, 0, 1)
+    );
+    assert!((row.scores.mean_distance.unwrap() - 1.4).abs() < 1e-12);
+    // An ignored object nobody detects is no false negative.
+    let row = acc.add_frame_ignoring(1, &[], &[[3.0, 0.0]], &[]).unwrap();
+    assert_eq!((row.scores.tp, row.scores.fp, row.scores.fn_), (0, 0, 0));
+    let c = acc.counts();
+    assert_eq!((c.tp, c.fp, c.fn_), (1, 0, 0));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// Ignored truth only ever removes errors: every detection is a TP, an FP
+    /// or ignored; every real truth a TP or an FN; without ignored truth the
+    /// counts are those of `add_frame`; FP and FN never exceed theirs.
+    #[test]
+    fn prop_ignored_truth_accounting(t in points(5), ig in points(3), d in points(6)) {
+        let mut plain = DetectionAccumulator::new(Gate::default()).unwrap();
+        let p = *plain.add_frame(0, &t, &d).unwrap();
+        let mut acc = DetectionAccumulator::new(Gate::default()).unwrap();
+        let r = *acc.add_frame_ignoring(0, &t, &ig, &d).unwrap();
+        prop_assert_eq!(r.scores.tp + r.scores.fp + r.ignored, d.len());
+        prop_assert_eq!(r.scores.tp + r.scores.fn_, t.len());
+        prop_assert!(r.scores.fp <= p.scores.fp);
+        prop_assert!(r.ignored <= ig.len());
+        let e = *acc.add_frame_ignoring(1, &t, &[], &d).unwrap();
+        prop_assert_eq!((e.scores.tp, e.scores.fp, e.scores.fn_, e.ignored), (p.scores.tp, p.scores.fp, p.scores.fn_, 0));
+    }
+}
