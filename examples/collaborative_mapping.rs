@@ -14,9 +14,9 @@ use cogrid::{Pipeline, PipelineConfig, SimFrames, Truth, TruthBoxes};
 /// Collaborative evidential grid mapping on a simulated scenario.
 #[derive(Parser)]
 struct Args {
-    /// Scenario seed (same seed, same data).
-    #[arg(long, default_value_t = 7)]
-    seed: u64,
+    /// Scenario seed (same seed, same data); the scenario's own otherwise (2023 for the default).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Duration (s); the default scenario lasts 50 s.
     #[arg(long)]
     duration: Option<f64>,
@@ -54,7 +54,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(p) => Scenario::from_toml_str(&std::fs::read_to_string(p)?)?,
         None => Scenario::default(),
     };
-    scenario.seed = args.seed;
+    if let Some(seed) = args.seed {
+        scenario.seed = seed;
+    }
     if let Some(d) = args.duration {
         scenario.duration_s = d;
     }

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use cogrid_bgmap::{filter_sequence, FilterMode, FilterParams, MapFusion, RunAccumulator};
+use cogrid_bgmap::{filter_sequence, FilterMode, FilterParams, MapFusion, RunAccumulator, RunKind};
 use cogrid_dst_core::FocalSet;
 use cogrid_eval::{
     extract_objects, is_dynamic, is_mostly_dynamic, is_static, Dbscan, Gate, Object, Protocol,
@@ -97,7 +97,7 @@ impl Pipeline {
         // Pass 2: accumulation of runs → background map.
         let t = Instant::now();
         let pb = self.bar(n, "accumulate");
-        let map = accumulate(cfg, &observed, &pb)?;
+        let (map, seen) = accumulate(cfg, &observed, &pb)?;
         pb.finish_and_clear();
         let accumulate_s = t.elapsed().as_secs_f64();
 
@@ -140,16 +140,18 @@ impl Pipeline {
             )?),
             None => None,
         };
-        let map_cells = match truth.and_then(|tr| tr.raster.as_ref()) {
+        let (map_cells, map_cells_observed) = match truth.and_then(|tr| tr.raster.as_ref()) {
             Some(raster) => {
                 let ov = Lattice::new(cfg.resolution)?.overlap(fusion.geometry(), &roi_window)?;
-                Some(crate::scoring::score_map(
+                let (all, observed) = crate::scoring::score_map(
                     &map.window(ov.in_a)?,
+                    &seen.window(ov.in_a)?,
                     raster,
                     frames,
-                )?)
+                )?;
+                (Some(all), Some(observed))
             }
-            None => None,
+            None => (None, None),
         };
         outputs.background_map(&map)?;
         let first_obs = observed
@@ -182,6 +184,7 @@ impl Pipeline {
             static_objects: static_scores,
             static_object_count: statics.len(),
             map_cells,
+            map_cells_observed,
             filters,
             config: cfg.clone(),
         };
@@ -198,11 +201,12 @@ fn mode_name(m: FilterMode) -> &'static str {
     }
 }
 
+/// Pass 2: the background map, and which of its cells were observed at least once.
 fn accumulate(
     cfg: &PipelineConfig,
     observed: &Observed,
     pb: &ProgressBar,
-) -> Result<MapGrid, PipelineError> {
+) -> Result<(MapGrid, Raster<bool>), PipelineError> {
     let mut acc = RunAccumulator::new(observed.map_geometry, cfg.map)?;
     for f in observed.fused.iter().flatten() {
         match &f.fused.grid {
@@ -211,9 +215,13 @@ fn accumulate(
         };
         pb.inc(1);
     }
-    Ok(crate::margin::uncertain_borders(
-        &acc.classify(),
-        cfg.map_border_cells,
+    let mut seen = Raster::filled(*acc.geometry(), false);
+    for (s, c) in seen.cells_mut().iter_mut().zip(acc.cells()) {
+        *s = RunKind::ALL.iter().any(|&k| c.longest(k) > 0);
+    }
+    Ok((
+        crate::margin::uncertain_borders(&acc.classify(), cfg.map_border_cells),
+        seen,
     ))
 }
 

@@ -70,6 +70,8 @@ impl CellSummary {
 pub struct FilterScores {
     /// The mode.
     pub mode: FilterMode,
+    /// Frames scored (those inside the truth's time span).
+    pub scored_frames: usize,
     /// Dynamic objects of the final grids against the truth (paper protocol).
     pub dynamic_objects: Option<DetectionReport>,
     /// Final-grid cells against the truth raster.
@@ -142,6 +144,9 @@ pub struct Report {
     pub static_object_count: usize,
     /// Background-map cells against the truth raster (dynamic truth counted as passable).
     pub map_cells: Option<CellSummary>,
+    /// The same, on the cells the sources observed at least once (a building's
+    /// inside is never seen: no map can know it). Unknown there counts as wrong.
+    pub map_cells_observed: Option<CellSummary>,
     /// Scores per temporal-filter mode (the configured mode first).
     pub filters: Vec<FilterScores>,
     /// The configuration used.
@@ -220,6 +225,11 @@ impl Report {
             .map_cells
             .iter()
             .map(|c| ("background map".to_string(), c))
+            .chain(
+                self.map_cells_observed
+                    .iter()
+                    .map(|c| ("background map, observed".to_string(), c)),
+            )
             .chain(self.filters.iter().filter_map(|fs| {
                 fs.cells
                     .as_ref()

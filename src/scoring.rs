@@ -2,11 +2,14 @@
 //! summed over sampled frames (on the ROI's window), and the background map's static objects.
 //!
 //! Truth of dynamic objects at frame t: every road user (moving or stopped,
-//! equipped vehicles included), plus any parked car that is present at t but
-//! not over the whole sequence (it leaves or arrives, so the map sees its place
-//! free for long runs and the final grid rightly calls it dynamic while it is
-//! there). Truth of static objects (background map): parked cars present over
-//! the whole sequence.
+//! equipped vehicles included). A parked car that is present at t but not
+//! over the whole sequence (it leaves or arrives) is "don't care" while it is
+//! there: whether the map learnt its place as passable (then the final grid
+//! calls it dynamic) depends on how long the place was seen empty, so
+//! detecting it is neither a true nor a false positive, and missing it no
+//! false negative. Frames outside the truth's time span
+//! ([`Truth::span`]) are not scored. Truth of static objects (background
+//! map): parked cars present over the whole sequence.
 
 use cogrid_dst_core::MapSet;
 use cogrid_eval::cells::{decide_focal, decide_map, score_background_map, score_cells, CellScores};
@@ -33,6 +36,7 @@ pub struct FrameScorer<'p, 't, 'f> {
     cell_window: GridGeometry,
     confusion: [[u64; 5]; 4],
     cell_frames: usize,
+    scored_frames: usize,
 }
 
 impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
@@ -57,30 +61,22 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
             cell_window,
             confusion: [[0; 5]; 4],
             cell_frames: 0,
+            scored_frames: 0,
         })
     }
 
-    /// The dynamic truth of frame `k` (see the module doc).
-    fn dynamic_truth(&self, truth: &Truth<'_>, k: usize) -> Vec<TruthBox> {
+    /// The dynamic truth of frame `k` and its don't-care part (see the module doc).
+    fn dynamic_truth(&self, truth: &Truth<'_>, k: usize) -> (Vec<TruthBox>, Vec<TruthBox>) {
         let t = self.frames.frame_time(k);
-        let mut boxes = truth.road_users.at(k as u64).to_vec();
-        for (i, s) in truth.statics.iter().enumerate() {
-            if !whole_sequence(s, self.frames) && s.from <= t && t < s.to {
-                boxes.push(TruthBox {
-                    frame: k as u64,
-                    time: t,
-                    id: 1_000_000 + i as u64,
-                    class: "parked_car".into(),
-                    x: s.center[0],
-                    y: s.center[1],
-                    heading: 0.0,
-                    length: 0.0,
-                    width: 0.0,
-                    moving: false,
-                });
-            }
-        }
-        boxes
+        let boxes = truth.road_users.at(k as u64).to_vec();
+        let ignored = truth
+            .statics
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !whole_sequence(s, self.frames) && s.from <= t && t < s.to)
+            .map(|(i, s)| static_box(k as u64, t, 1_000_000 + i as u64, s))
+            .collect();
+        (boxes, ignored)
     }
 
     /// Adds frame `k`: its dynamic objects and its final grid (decided).
@@ -93,9 +89,17 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         let Some(truth) = self.truth else {
             return Ok(());
         };
-        let boxes = self.dynamic_truth(truth, k);
+        let t = self.frames.frame_time(k);
+        if let Some([from, to]) = truth.span {
+            if t < from - 1e-6 || t > to + 1e-6 {
+                return Ok(());
+            }
+        }
+        self.scored_frames += 1;
+        let (boxes, ignored) = self.dynamic_truth(truth, k);
         let acc = self.detections.as_mut().expect("present with truth");
-        self.protocol.add_frame(acc, k as u64, objects, &boxes)?;
+        self.protocol
+            .add_frame_ignoring(acc, k as u64, objects, &boxes, &ignored)?;
         if let Some(raster) = &truth.raster {
             if self.cell_every > 0 && k % self.cell_every == 0 {
                 let ov = Lattice::new(self.cell_window.resolution)?
@@ -114,6 +118,7 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
     pub fn finish(self, mode: cogrid_bgmap::FilterMode) -> FilterScores {
         FilterScores {
             mode,
+            scored_frames: self.scored_frames,
             dynamic_objects: self.detections.map(|a| a.finish()),
             cells: (self.cell_frames > 0)
                 .then(|| CellSummary::from_confusion(self.confusion, self.cell_frames)),
@@ -129,6 +134,22 @@ fn add_confusion(total: &mut [[u64; 5]; 4], s: &CellScores) {
     }
 }
 
+/// A static truth object as a box at frame `frame` (centre only: the protocol matches centres).
+fn static_box(frame: u64, time: f64, id: u64, s: &StaticTruth) -> TruthBox {
+    TruthBox {
+        frame,
+        time,
+        id,
+        class: "parked_car".into(),
+        x: s.center[0],
+        y: s.center[1],
+        heading: 0.0,
+        length: 0.0,
+        width: 0.0,
+        moving: false,
+    }
+}
+
 /// Static objects of the background map against parked cars present over the whole sequence.
 pub fn score_statics(
     protocol: &Protocol,
@@ -136,23 +157,13 @@ pub fn score_statics(
     truth: &Truth<'_>,
     frames: &dyn FrameSource,
 ) -> Result<cogrid_eval::DetectionReport, PipelineError> {
+    let t0 = frames.frame_time(0);
     let boxes: Vec<TruthBox> = truth
         .statics
         .iter()
         .enumerate()
         .filter(|(_, s)| whole_sequence(s, frames))
-        .map(|(i, s)| TruthBox {
-            frame: 0,
-            time: frames.frame_time(0),
-            id: i as u64,
-            class: "parked_car".into(),
-            x: s.center[0],
-            y: s.center[1],
-            heading: 0.0,
-            length: 0.0,
-            width: 0.0,
-            moving: false,
-        })
+        .map(|(i, s)| static_box(0, t0, i as u64, s))
         .collect();
     let mut acc = protocol.accumulator()?;
     protocol.add_frame(&mut acc, 0, statics, &boxes)?;
@@ -160,13 +171,25 @@ pub fn score_statics(
 }
 
 /// Cell scores of the background map against the truth at the middle frame
-/// (dynamic truth counts as passable: a map holds no moving object).
+/// (dynamic truth counts as passable: a map holds no moving object): on every
+/// cell, and on the cells `seen` marks (observed at least once).
 pub fn score_map(
     map: &MapGrid,
+    seen: &Raster<bool>,
     raster: &RasterFn<'_>,
     frames: &dyn FrameSource,
-) -> Result<CellSummary, PipelineError> {
+) -> Result<(CellSummary, CellSummary), PipelineError> {
     let tr: Raster<u8> = raster(map.geometry(), frames.frame_time(frames.frame_count() / 2));
-    let s = score_background_map(&tr, map, |m: &MapSet| decide_map(m))?;
-    Ok(CellSummary::from_confusion(s.confusion, 1))
+    let all = score_background_map(&tr, map, |m: &MapSet| decide_map(m))?;
+    let mut masked = tr.clone();
+    for (code, &s) in masked.cells_mut().iter_mut().zip(seen.cells()) {
+        if !s {
+            *code = 0;
+        }
+    }
+    let observed = score_background_map(&masked, map, |m: &MapSet| decide_map(m))?;
+    Ok((
+        CellSummary::from_confusion(all.confusion, 1),
+        CellSummary::from_confusion(observed.confusion, 1),
+    ))
 }

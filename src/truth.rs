@@ -36,6 +36,20 @@ pub struct Truth<'a> {
     pub roi: Option<Roi>,
     /// Per-cell truth, if known.
     pub raster: Option<RasterFn<'a>>,
+    /// The time interval (s) the road-user boxes cover: frames outside it
+    /// have no truth (nothing to interpolate from) and are not scored.
+    /// `None`: every frame.
+    pub span: Option<[f64; 2]>,
+}
+
+/// The time interval covered by `boxes` (`None` without a box).
+fn span_of(boxes: &[TruthBox]) -> Option<[f64; 2]> {
+    let lo = boxes.iter().map(|b| b.time).fold(f64::INFINITY, f64::min);
+    let hi = boxes
+        .iter()
+        .map(|b| b.time)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (lo <= hi).then_some([lo, hi])
 }
 
 /// A static object of the truth.
@@ -72,10 +86,14 @@ impl<'a> Truth<'a> {
     ) -> Result<Self, PipelineError> {
         let n = sim.frame_count();
         let frames: Vec<(u64, f64)> = (0..n).map(|k| (k as u64, sim.frame_time(k))).collect();
+        let mut span = None;
         let road_users = match which {
             TruthBoxes::Keyframes => {
-                let keys: Vec<TruthBox> = sim
-                    .keyframes()
+                let keyframes = sim.keyframes();
+                if let (Some(a), Some(b)) = (keyframes.first(), keyframes.last()) {
+                    span = Some([a.time, b.time]);
+                }
+                let keys: Vec<TruthBox> = keyframes
                     .iter()
                     .flat_map(|f| f.boxes.iter().map(move |b| sim_box(f.frame, f.time, b)))
                     .collect();
@@ -109,6 +127,7 @@ impl<'a> Truth<'a> {
             statics,
             roi,
             raster: Some(raster),
+            span,
         })
     }
 
@@ -121,13 +140,13 @@ impl<'a> Truth<'a> {
     ) -> Result<Self, PipelineError> {
         let keyframes = dir.join("keyframes.csv");
         let boxes = dir.join("boxes.csv");
-        let road_users = match which {
-            TruthBoxes::Keyframes if keyframes.exists() => {
-                interpolate_times(&cogrid_eval::truth::read(&keyframes)?, frames)?
-            }
-            _ if boxes.exists() => interpolate_times(&cogrid_eval::truth::read(&boxes)?, frames)?,
-            _ => TruthSequence::from_boxes(Vec::new())?,
+        let given = match which {
+            TruthBoxes::Keyframes if keyframes.exists() => cogrid_eval::truth::read(&keyframes)?,
+            _ if boxes.exists() => cogrid_eval::truth::read(&boxes)?,
+            _ => Vec::new(),
         };
+        let span = span_of(&given);
+        let road_users = interpolate_times(&given, frames)?;
         let roi_path = dir.join("roi.json");
         let roi = if roi_path.exists() {
             Some(Roi::read(&roi_path)?)
@@ -152,6 +171,7 @@ impl<'a> Truth<'a> {
             statics,
             roi,
             raster: None,
+            span,
         })
     }
 }

@@ -1,20 +1,23 @@
 //! The whole pipeline on a short simulated scenario, scored against its truth.
 //!
-//! Bounds are set below what the run measured (see the issue notes), so a
-//! regression in any pass — observation, map, fusion, extraction — fails here.
+//! Bounds are the issue's bars (F1 ≥ 0.90, map accuracy ≥ 0.90), a little
+//! below what the run measured (dynamic P 0.953 / R 0.980 / F1 0.967, map
+//! accuracy on observed cells 0.962), so a regression in any pass —
+//! observation, map, fusion, extraction, scoring — fails here.
 
 use cogrid::sim::{Scenario, Simulator};
 use cogrid::{Pipeline, PipelineConfig, SimFrames, Truth, TruthBoxes};
 
 #[test]
 fn a_short_scenario_maps_and_scores() {
-    let mut scenario = Scenario {
-        duration_s: 10.0,
+    // The first 15 s of the default scenario (150 frames, full sensor
+    // resolution), scored by the paper's protocol on interpolated key frames.
+    let scenario = Scenario {
+        duration_s: 15.0,
         ..Scenario::default()
     };
-    scenario.sensing.azimuth_steps = Some(900);
     let sim = Simulator::new(&scenario).unwrap();
-    let truth = Truth::from_sim(&sim, TruthBoxes::Exact).unwrap();
+    let truth = Truth::from_sim(&sim, TruthBoxes::Keyframes).unwrap();
     let mut config = PipelineConfig {
         compare_filters: false,
         ..PipelineConfig::default()
@@ -28,12 +31,21 @@ fn a_short_scenario_maps_and_scores() {
         .unwrap();
     println!("{}", report.table());
 
+    // The issue's bars: dynamic objects F1 ≥ 0.90, background-map cell
+    // accuracy ≥ 0.90 on the cells the sources observed at least once.
     let dynamic = &report.filters[0].dynamic_objects.as_ref().unwrap().total;
-    assert!(dynamic.recall >= 0.80, "dynamic recall {}", dynamic.recall);
+    assert!(dynamic.f1 >= 0.90, "dynamic F1 {}", dynamic.f1);
+    assert!(dynamic.recall >= 0.90, "dynamic recall {}", dynamic.recall);
     assert!(
-        dynamic.precision >= 0.55,
+        dynamic.precision >= 0.90,
         "dynamic precision {}",
         dynamic.precision
+    );
+    let map = report.map_cells_observed.as_ref().unwrap();
+    assert!(
+        map.accuracy.unwrap() >= 0.90,
+        "map accuracy on observed cells {:?}",
+        map.accuracy
     );
     let map = report.map_cells.as_ref().unwrap();
     assert!(
