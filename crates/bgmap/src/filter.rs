@@ -33,9 +33,12 @@
 //! Cells outside the observation's window are combined with the vacuous mass
 //! (for `ObservationPriority` this moves m'(∅) to Θ; for `Conjunctive` it
 //! is the identity). The state is a dense [`MassGrid`] over the filter's
-//! geometry (64 bytes per cell); categorical observations are promoted to
-//! dense masses. A step costs time proportional to the filter's grid (every
-//! cell is discounted), rows in parallel.
+//! geometry (64 bytes per cell). A step costs time proportional to the
+//! filter's grid (every cell is discounted), rows in parallel, one pass per
+//! cell: binary observations (and binary masses inside dense ones) take the
+//! step specialised to the observed set (`step_tables`: an observed atom
+//! under `ObservationPriority` just sums the previous mass onto itself;
+//! other sets age then fold); other dense masses the rule.
 
 use cogrid_dst_core::discount::DiscountRates;
 use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
@@ -45,7 +48,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::extent::Placement;
-use crate::kernels::{conjunctive_categorical, map_priority_categorical_map};
+use crate::kernels::map_priority_dense;
+use crate::step_tables::StepTables;
 use crate::{BgmapError, Observation};
 
 /// Which temporal filtering [`crate::filter_sequence`] applies.
@@ -219,6 +223,7 @@ pub(crate) fn combine(c: FilterCombination, prev: &Mass, obs: &Mass) -> Result<M
 /// Step 3 with a vacuous observation (cells outside the window), without the
 /// double sum: identity for `Conjunctive`; m(∅) moves to Θ for
 /// `ObservationPriority`.
+#[cfg(test)]
 #[inline]
 pub(crate) fn combine_vacuous(c: FilterCombination, prev: Mass) -> Mass {
     match c {
@@ -236,60 +241,155 @@ pub(crate) fn combine_vacuous(c: FilterCombination, prev: Mass) -> Mass {
 
 /// One filter step in place on `state`: discount every cell, combine the
 /// cells under `obs`'s window with it and the others with the vacuous mass.
-/// Categorical observations take the one-set kernels of [`crate::kernels`].
 pub(crate) fn step_in_place<O: Observation + ?Sized>(
     state: &mut MassGrid,
     obs: &O,
     p: &FilterParams,
 ) -> Result<(), BgmapError> {
-    let place = Placement::of(state.geometry(), obs.geometry())?;
-    let w = state.width().max(1);
-    let (ager, comb) = (p.ager()?, p.combination);
-    state
-        .cells_mut()
+    let tables = StepTables::new(p.ager()?, p.combination);
+    step_with(&tables, p.combination, None, state, obs)
+}
+
+/// One filter step from `prev` into `out` (from `out` itself, in place, when
+/// `prev` is `None`; otherwise `prev` has `out`'s geometry). Binary
+/// observations and cells outside the window take the precomputed step
+/// matrices of [`StepTables`]; dense observations the rule per cell.
+pub(crate) fn step_with<O: Observation + ?Sized>(
+    tables: &StepTables,
+    comb: FilterCombination,
+    prev: Option<&MassGrid>,
+    out: &mut MassGrid,
+    obs: &O,
+) -> Result<(), BgmapError> {
+    debug_assert!(prev.is_none_or(|g| g.geometry() == out.geometry()));
+    let place = Placement::of(out.geometry(), obs.geometry())?;
+    let w = out.width().max(1);
+    out.cells_mut()
         .par_chunks_mut(w)
         .enumerate()
         .try_for_each_init(
-            || {
-                (
-                    vec![FocalSet::THETA; place.width],
-                    vec![Mass::vacuous(); place.width],
-                )
-            },
-            |(sets, masses), (r, row)| -> Result<(), BgmapError> {
-                let outside = |cells: &mut [Mass]| {
-                    for m in cells {
-                        *m = combine_vacuous(comb, ager.apply(m));
-                    }
-                };
-                if !place.covers_row(r) {
-                    outside(row);
-                    return Ok(());
-                }
-                let (c0, c1) = (place.map_col, place.map_col + place.width);
-                outside(&mut row[..c0]);
-                outside(&mut row[c1..]);
-                let (orow, ocol) = (place.obs_row_of(r), place.obs_col);
-                let inside = &mut row[c0..c1];
-                if obs.sets(orow, ocol, sets) {
-                    for (m, &c) in inside.iter_mut().zip(sets.iter()) {
-                        let d = ager.apply(m);
-                        *m = match comb {
-                            FilterCombination::ObservationPriority => {
-                                map_priority_categorical_map(c, &d)
-                            }
-                            FilterCombination::Conjunctive => conjunctive_categorical(c, &d),
-                        };
-                    }
-                } else {
-                    obs.masses(orow, ocol, masses);
-                    for (m, o) in inside.iter_mut().zip(masses.iter()) {
-                        *m = combine(comb, &ager.apply(m), o)?;
-                    }
-                }
-                Ok(())
+            || RowScratch::new(place.width),
+            |scratch, (r, row)| {
+                let src = prev.map(|g| g.row(r));
+                step_row(tables, comb, &place, obs, r, src, row, scratch)
             },
         )
+}
+
+/// Per-task buffers of [`step_row`]: one observation row's sets and masses.
+pub(crate) struct RowScratch {
+    sets: Vec<FocalSet>,
+    masses: Vec<Mass>,
+}
+
+impl RowScratch {
+    /// Buffers for observation rows of `width` cells.
+    pub(crate) fn new(width: usize) -> Self {
+        RowScratch {
+            sets: vec![FocalSet::THETA; width],
+            masses: vec![Mass::vacuous(); width],
+        }
+    }
+}
+
+/// One row `r` of a filter step: `row[i] = step(src[i] or row[i], obs)`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn step_row<O: Observation + ?Sized>(
+    tables: &StepTables,
+    comb: FilterCombination,
+    place: &Placement,
+    obs: &O,
+    r: usize,
+    src: Option<&[Mass]>,
+    row: &mut [Mass],
+    scratch: &mut RowScratch,
+) -> Result<(), BgmapError> {
+    let outside = |src: Option<&[Mass]>, cells: &mut [Mass]| {
+        map_cells(src, cells, |_, m| tables.step(FocalSet::THETA, m));
+    };
+    if !place.covers_row(r) {
+        outside(src, row);
+        return Ok(());
+    }
+    let (c0, c1) = (place.map_col, place.map_col + place.width);
+    outside(src.map(|s| &s[..c0]), &mut row[..c0]);
+    outside(src.map(|s| &s[c1..]), &mut row[c1..]);
+    let (orow, ocol) = (place.obs_row_of(r), place.obs_col);
+    let (src, inside) = (src.map(|s| &s[c0..c1]), &mut row[c0..c1]);
+    let RowScratch { sets, masses } = scratch;
+    if obs.sets(orow, ocol, sets) {
+        map_cells(src, inside, |i, m| tables.step(sets[i], m));
+        Ok(())
+    } else {
+        obs.masses(orow, ocol, masses);
+        let ager = tables.ager();
+        try_map_cells(src, inside, |i, m| {
+            let o = &masses[i];
+            // A binary mass in a dense observation takes the table too.
+            if let Some(c) = unit_set(o) {
+                return Ok(tables.step(c, m));
+            }
+            let aged = ager.apply(m);
+            Ok(match comb {
+                FilterCombination::ObservationPriority => map_priority_dense(o, &aged),
+                FilterCombination::Conjunctive => combine(comb, &aged, o)?,
+            })
+        })
+    }
+}
+
+/// `Some(A)` if `m` is exactly the categorical mass on A (m(A) = 1, all else 0).
+#[inline(always)]
+fn unit_set(m: &Mass) -> Option<FocalSet> {
+    let v = m.as_array();
+    let i = v.iter().position(|&x| x != 0.0)?;
+    (v[i] == 1.0 && v[i + 1..].iter().all(|&x| x == 0.0))
+        .then(|| FocalSet::from_bits_retain(i as u8))
+}
+
+/// `dst[i] = f(i, src[i])`, or `dst[i] = f(i, dst[i])` in place.
+#[inline(always)]
+pub(crate) fn map_cells(
+    src: Option<&[Mass]>,
+    dst: &mut [Mass],
+    mut f: impl FnMut(usize, &Mass) -> Mass,
+) {
+    match src {
+        Some(s) => {
+            for (i, (o, m)) in dst.iter_mut().zip(s).enumerate() {
+                *o = f(i, m);
+            }
+        }
+        None => {
+            for (i, o) in dst.iter_mut().enumerate() {
+                let m = *o;
+                *o = f(i, &m);
+            }
+        }
+    }
+}
+
+/// [`map_cells`] with a fallible `f` (stops at the first error).
+fn try_map_cells(
+    src: Option<&[Mass]>,
+    dst: &mut [Mass],
+    mut f: impl FnMut(usize, &Mass) -> Result<Mass, BgmapError>,
+) -> Result<(), BgmapError> {
+    match src {
+        Some(s) => {
+            for (i, (o, m)) in dst.iter_mut().zip(s).enumerate() {
+                *o = f(i, m)?;
+            }
+        }
+        None => {
+            for (i, o) in dst.iter_mut().enumerate() {
+                let m = *o;
+                *o = f(i, &m)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The forward evidential filter: a dense state over a fixed geometry (usually
@@ -309,6 +409,7 @@ pub(crate) fn step_in_place<O: Observation + ?Sized>(
 #[derive(Debug, Clone)]
 pub struct ForwardFilter {
     params: FilterParams,
+    tables: StepTables,
     state: MassGrid,
     steps: u64,
 }
@@ -317,9 +418,10 @@ impl ForwardFilter {
     /// A filter over `geometry`, its state vacuous. `params.mode` is not
     /// used here (this is always the forward filter). Errors on bad rates.
     pub fn new(geometry: GridGeometry, params: FilterParams) -> Result<Self, BgmapError> {
-        params.validate()?;
+        let tables = StepTables::new(params.ager()?, params.combination);
         Ok(ForwardFilter {
             params,
+            tables,
             state: Raster::filled(geometry, Mass::vacuous()),
             steps: 0,
         })
@@ -328,7 +430,13 @@ impl ForwardFilter {
     /// Filters the next frame's observation and returns the filtered grid.
     /// Errors if `obs` is not on the filter's lattice.
     pub fn step<O: Observation + ?Sized>(&mut self, obs: &O) -> Result<&MassGrid, BgmapError> {
-        step_in_place(&mut self.state, obs, &self.params)?;
+        step_with(
+            &self.tables,
+            self.params.combination,
+            None,
+            &mut self.state,
+            obs,
+        )?;
         self.steps += 1;
         Ok(&self.state)
     }

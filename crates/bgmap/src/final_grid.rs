@@ -28,8 +28,9 @@
 use cogrid_dst_core::rules::categorical::map_priority_slice;
 #[cfg(doc)]
 use cogrid_dst_core::rules::MapPriority;
-use cogrid_dst_core::{FocalSet, Mass};
+use cogrid_dst_core::{decision, FocalSet, Mass};
 use cogrid_grid::convert::refine_map;
+use cogrid_grid::decision::decide;
 use cogrid_grid::{CategoricalGrid, GridGeometry, MapGrid, MassGrid, Raster};
 use rayon::prelude::*;
 
@@ -178,6 +179,99 @@ impl MapFusion {
                     Ok(())
                 },
             )
+    }
+
+    /// The final grid's decision layer and its dynamic mask, in one pass,
+    /// without materialising the dense final grid: with `fin` the result of
+    /// [`MapFusion::fuse_mass`]`(obs)`, fills `decided[i] =
+    /// cogrid_grid::decision::decide(&fin[i])` (what
+    /// [`cogrid_grid::decision::decisions`] gives) and `dynamic[i] =
+    /// cogrid_dst_core::decision::mostly(&fin[i], FocalSet::D)` — Bel(D) > 0.5,
+    /// i.e. m(D) > 0.5, the "mostly dynamic" test of the object extraction.
+    /// Both buffers are map-sized and fully overwritten; the per-cell final
+    /// mass is the same as `fuse_mass`'s, so the results are identical.
+    /// Errors if a buffer is not map-sized or `obs` is not on the lattice.
+    ///
+    /// ```
+    /// use cogrid_bgmap::MapFusion;
+    /// use cogrid_dst_core::{FocalSet, MapSet, Mass};
+    /// use cogrid_grid::{CategoricalGrid, GridGeometry, MassGrid, Raster};
+    /// let g = GridGeometry::new(0.0, 0.0, 0.2, 2, 1).unwrap();
+    /// let fusion = MapFusion::new(&Raster::filled(g, MapSet::P));
+    /// let car = Mass::from_pairs([(FocalSet::O, 0.8), (FocalSet::THETA, 0.2)]).unwrap();
+    /// let obs: MassGrid = Raster::from_vec(g, vec![car, Mass::categorical(FocalSet::F)]).unwrap();
+    /// let mut decided = CategoricalGrid::filled(g, FocalSet::EMPTY);
+    /// let mut dynamic = Raster::filled(g, false);
+    /// fusion.fuse_decide_into(&obs, &mut decided, &mut dynamic).unwrap();
+    /// assert_eq!(decided.cells(), &[FocalSet::D, FocalSet::F]);
+    /// assert_eq!(dynamic.cells(), &[true, false]);
+    /// ```
+    pub fn fuse_decide_into<O: Observation + ?Sized>(
+        &self,
+        obs: &O,
+        decided: &mut CategoricalGrid,
+        dynamic: &mut Raster<bool>,
+    ) -> Result<(), BgmapError> {
+        self.check_out(decided.geometry())?;
+        self.check_out(dynamic.geometry())?;
+        let p = Placement::of(self.geometry(), obs.geometry())?;
+        let w = self.geometry().width.max(1);
+        // Decision and mask of each categorical final mass, from the same
+        // functions as the dense cells.
+        let mut cat = [(FocalSet::EMPTY, false); 16];
+        for (a, slot) in FocalSet::subsets().zip(cat.iter_mut()) {
+            let m = Mass::categorical(a);
+            *slot = (decide(&m), decision::mostly(&m, FocalSet::D));
+        }
+        let categorical = |d: &mut [FocalSet], y: &mut [bool], m: &[FocalSet]| {
+            for ((dc, yc), &mc) in d.iter_mut().zip(y.iter_mut()).zip(m) {
+                (*dc, *yc) = cat[mc.index() & 15];
+            }
+        };
+        decided
+            .cells_mut()
+            .par_chunks_mut(w)
+            .zip(dynamic.cells_mut().par_chunks_mut(w))
+            .zip(self.refined.cells().par_chunks(w))
+            .enumerate()
+            .for_each_init(
+                || {
+                    (
+                        vec![FocalSet::THETA; p.width],
+                        vec![Mass::vacuous(); p.width],
+                    )
+                },
+                |(sets, buf), (r, ((d, y), m))| {
+                    if !p.covers_row(r) {
+                        categorical(d, y, m);
+                        return;
+                    }
+                    let (c0, c1) = (p.map_col, p.map_col + p.width);
+                    categorical(&mut d[..c0], &mut y[..c0], &m[..c0]);
+                    categorical(&mut d[c1..], &mut y[c1..], &m[c1..]);
+                    let (orow, ocol) = (p.obs_row_of(r), p.obs_col);
+                    let (d, y, m) = (&mut d[c0..c1], &mut y[c0..c1], &m[c0..c1]);
+                    if obs.sets(orow, ocol, sets) {
+                        for (((dc, yc), &mc), &c) in
+                            d.iter_mut().zip(y.iter_mut()).zip(m).zip(sets.iter())
+                        {
+                            let z = mc & c;
+                            (*dc, *yc) = cat[if z.is_empty() { mc } else { z }.index() & 15];
+                        }
+                        return;
+                    }
+                    obs.masses(orow, ocol, buf);
+                    for (((dc, yc), &mc), z) in
+                        d.iter_mut().zip(y.iter_mut()).zip(m).zip(buf.iter())
+                    {
+                        let fin = map_priority_categorical_map(mc, z);
+                        *dc = decide(&fin);
+                        // Bel(D) = m(D): D's only non-empty subset is D.
+                        *yc = fin.get(FocalSet::D) > decision::MOSTLY_THRESHOLD;
+                    }
+                },
+            );
+        Ok(())
     }
 
     fn check_out(&self, g: &GridGeometry) -> Result<(), BgmapError> {

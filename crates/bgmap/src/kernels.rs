@@ -40,6 +40,29 @@ pub(crate) fn conjunctive_categorical(a: FocalSet, m: &Mass) -> Mass {
     Mass::from_array_unchecked(dispatch::<false>(a, m.as_array()))
 }
 
+/// The map-priority rule with a dense first mass `a`: each a(B)·b(C) goes to
+/// B ∩ C, or to B when that is empty — `MapPriority.combine(a, b)`. When `a`
+/// has one focal set B (common in filtered grids: an atom observed under
+/// the filter's default combination leaves exactly that atom), this is
+/// a(B) times the one-set kernel of B; otherwise dst-core's rule. Equal to
+/// `MapPriority.combine(a, b)` up to float rounding.
+#[inline]
+pub(crate) fn map_priority_dense(a: &Mass, b: &Mass) -> Mass {
+    let v = a.as_array();
+    let nonzero = v.iter().filter(|&&x| x != 0.0).count();
+    if nonzero == 1 {
+        let i = v.iter().position(|&x| x != 0.0).expect("one non-zero");
+        let k = dispatch::<true>(FocalSet::from_bits_retain(i as u8), b.as_array());
+        let w = v[i];
+        let mut o = [0.0f32; 16];
+        for (oa, ka) in o.iter_mut().zip(k) {
+            *oa = w * ka;
+        }
+        return Mass::from_array_unchecked(o);
+    }
+    cogrid_dst_core::rules::map_priority(a, b)
+}
+
 #[inline(always)]
 fn dispatch<const PRIORITY: bool>(b: FocalSet, v: &[f32; 16]) -> [f32; 16] {
     match b.bits() {
@@ -134,6 +157,19 @@ mod tests {
             let cat = Mass::categorical(b);
             prop_assert!(close(&map_priority_categorical_map(b, &m), &MapPriority.combine(&cat, &m).unwrap()));
             prop_assert!(close(&conjunctive_categorical(b, &m), &Conjunctive.combine(&cat, &m).unwrap()));
+        }
+
+        #[test]
+        fn dense_map_priority_equals_the_rule(a in arb_mass(), b in arb_mass(), one in 0u8..16, w in 0.0f32..1.0, single in any::<bool>()) {
+            // Either a general mass or one with a single focal set of weight w.
+            let a = if single {
+                let mut v = [0.0f32; 16];
+                v[one as usize] = w.max(1e-3);
+                Mass::from_array_unchecked(v)
+            } else {
+                a
+            };
+            prop_assert!(close(&map_priority_dense(&a, &b), &MapPriority.combine(&a, &b).unwrap()));
         }
     }
 }

@@ -50,6 +50,7 @@ mod observation;
 mod params;
 pub mod runs;
 pub mod smoother;
+mod step_tables;
 
 pub use accumulator::RunAccumulator;
 pub use background::accumulate_sequence;

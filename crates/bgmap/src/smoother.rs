@@ -22,20 +22,25 @@
 //! from checkpoints instead of being stored for every frame: a first backward
 //! sweep keeps b_t every k frames; then, block by block, the k backward states
 //! of the block are recomputed from the checkpoint above it, and the forward
-//! filter runs through the block. Memory: about (⌈n/k⌉ + k + 4) dense grids of
-//! 64 bytes per cell (k = ⌈√n⌉ by default: 2√n + 4 grids; for 500 frames of a
-//! 1000 × 1000 grid, 49 grids ≈ 3.1 GB — restrict the filter geometry to a
-//! region of interest for big maps). Each observation is read about three
-//! times, through the caller's `observation(t)` closure, which may reload it
+//! filter runs through the block. Each backward state of a block is computed
+//! straight from the next one into its own slot (no copies), and the forward
+//! step and the smoothing share one pass per row, s_t overwriting the slot of
+//! b_{t+1} (which is not needed again). Memory: about (⌈n/k⌉ + k + 1) dense
+//! grids of 64 bytes per cell (k = ⌈√n⌉ by default: 2√n + 1 grids; for 500
+//! frames of a 1000 × 1000 grid, 45 grids ≈ 2.9 GB — restrict the filter
+//! geometry to a region of interest for big maps). Each observation is read
+//! about three times, through the caller's `observation(t)` closure, which may reload it
 //! from disk. Forward mode holds one grid and reads each frame once.
 
-use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
+use cogrid_dst_core::rules::{Conjunctive, Rule};
 use cogrid_dst_core::Mass;
 use cogrid_grid::{GridGeometry, MassGrid, Raster};
 use rayon::prelude::*;
 
 use crate::extent::Placement;
-use crate::filter::step_in_place;
+use crate::filter::{step_in_place, step_row, step_with, RowScratch};
+use crate::kernels::map_priority_dense;
+use crate::step_tables::StepTables;
 use crate::{BgmapError, FilterCombination, FilterMode, FilterParams, Observation};
 
 /// Filters frames `0..frames` as [`FilterParams::mode`] says and hands each
@@ -123,66 +128,90 @@ where
     } else {
         params.backward_checkpoint
     };
-    let vacuous = Raster::filled(geometry, Mass::vacuous());
+    let comb = params.combination;
+    let tables = StepTables::new(params.ager()?, comb);
     // Sweep 1: checkpoints b_t for t = k, 2k, … < n (b_0 is never needed).
     let mut checkpoints: Vec<MassGrid> = Vec::with_capacity(n / k);
-    let mut b = vacuous.clone();
+    let mut b = Raster::filled(geometry, Mass::vacuous());
     for t in (1..n).rev() {
-        step_in_place(&mut b, &observation(t)?, params)?;
+        step_with(&tables, comb, None, &mut b, &observation(t)?)?;
         if t % k == 0 {
             checkpoints.push(b.clone());
         }
     }
     checkpoints.reverse(); // checkpoints[j - 1] = b_{j·k}
-    let mut f = vacuous.clone();
-    let mut s = vacuous.clone();
-    // block[i] = b_{start + 1 + i}, i < end − start.
+    let mut f = Raster::filled(geometry, Mass::vacuous());
+    // block[i] = b_{start + 1 + i}, i < end − start; then s_{start + i}.
     let mut block: Vec<MassGrid> = Vec::with_capacity(k);
+    block.push(b);
     for start in (0..n).step_by(k) {
         let end = (start + k).min(n);
-        b.clone_from(if end == n {
-            &vacuous
-        } else {
-            &checkpoints[end / k - 1]
-        });
         let len = end - start;
         while block.len() < len {
-            block.push(vacuous.clone());
+            block.push(Raster::filled(geometry, Mass::vacuous()));
         }
-        block[len - 1].clone_from(&b);
+        if end == n {
+            block[len - 1].cells_mut().fill(Mass::vacuous());
+        } else {
+            block[len - 1].clone_from(&checkpoints[end / k - 1]);
+        }
+        // Each backward state straight from the next one: no copies.
         for t in (start + 1..end).rev() {
-            step_in_place(&mut b, &observation(t)?, params)?;
-            block[t - start - 1].clone_from(&b);
+            let (lo, hi) = block.split_at_mut(t - start);
+            let prev = &hi[0];
+            step_with(
+                &tables,
+                comb,
+                Some(prev),
+                &mut lo[t - start - 1],
+                &observation(t)?,
+            )?;
         }
         for t in start..end {
-            step_in_place(&mut f, &observation(t)?, params)?;
-            smooth_combine(&f, &block[t - start], params, &mut s)?;
-            emit(t, &s)?;
+            let slot = &mut block[t - start];
+            forward_and_smooth(&tables, comb, &mut f, slot, &observation(t)?)?;
+            emit(t, slot)?;
         }
     }
     Ok(())
 }
 
-/// s = C_s(f, Dis(b)), cell by cell.
-fn smooth_combine(
-    f: &MassGrid,
-    b: &MassGrid,
-    p: &FilterParams,
-    s: &mut MassGrid,
+/// One pass per row: the forward step f ← C(Dis(f), o), then, in place on
+/// `bs` (holding b_{t+1}), s = C_s(f, Dis(b_{t+1})).
+fn forward_and_smooth<O: Observation + ?Sized>(
+    tables: &StepTables,
+    comb: FilterCombination,
+    f: &mut MassGrid,
+    bs: &mut MassGrid,
+    obs: &O,
 ) -> Result<(), BgmapError> {
-    let ager = p.ager()?;
-    s.cells_mut()
-        .par_iter_mut()
-        .zip(f.cells().par_iter().zip(b.cells().par_iter()))
-        .with_min_len(1024)
-        .try_for_each(|(o, (fm, bm))| -> Result<(), BgmapError> {
-            let pred = ager.apply(bm);
-            *o = match p.combination {
-                FilterCombination::ObservationPriority => MapPriority.combine(fm, &pred)?,
-                FilterCombination::Conjunctive => Conjunctive.combine(fm, &pred)?,
-            };
-            Ok(())
-        })
+    let place = Placement::of(f.geometry(), obs.geometry())?;
+    let w = f.width().max(1);
+    let ager = tables.ager();
+    f.cells_mut()
+        .par_chunks_mut(w)
+        .zip(bs.cells_mut().par_chunks_mut(w))
+        .enumerate()
+        .try_for_each_init(
+            || RowScratch::new(place.width),
+            |scratch, (r, (frow, brow))| -> Result<(), BgmapError> {
+                step_row(tables, comb, &place, obs, r, None, frow, scratch)?;
+                for (fm, bm) in frow.iter().zip(brow.iter_mut()) {
+                    let pred = ager.apply(bm);
+                    *bm = smooth_cell(comb, fm, &pred)?;
+                }
+                Ok(())
+            },
+        )
+}
+
+/// C_s on one cell: conflicts go to the forward estimate (see the module doc).
+#[inline]
+fn smooth_cell(comb: FilterCombination, f: &Mass, pred: &Mass) -> Result<Mass, BgmapError> {
+    Ok(match comb {
+        FilterCombination::ObservationPriority => map_priority_dense(f, pred),
+        FilterCombination::Conjunctive => Conjunctive.combine(f, pred)?,
+    })
 }
 
 /// Writes `obs` into `state` (vacuous outside its window).

@@ -168,3 +168,50 @@ fn observation_off_the_lattice_is_an_error() {
         .fuse_mass(&MassGrid::filled(other_res, Mass::vacuous()))
         .is_err());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// `fuse_decide_into` equals `fuse_mass` followed by grid's `decisions`
+    /// and dst-core's `mostly(·, D)` on every cell, exactly, for dense and
+    /// categorical observations.
+    #[test]
+    fn fuse_decide_equals_decisions_of_the_dense_final_grid(
+        map in arb_map(),
+        g in arb_window_geom(),
+        masses in proptest::collection::vec(arb_mass(), 64),
+        sets in proptest::collection::vec(0u8..16, 64),
+        dyn_weight in 0.3f32..0.9,
+    ) {
+        // Some cells strongly dynamic, so the mask is not all false.
+        let mut masses = masses[..g.len()].to_vec();
+        for m in masses.iter_mut().step_by(3) {
+            *m = Mass::from_pairs([(FocalSet::O, dyn_weight), (FocalSet::THETA, 1.0 - dyn_weight)]).unwrap();
+        }
+        let dense = MassGrid::from_vec(g, masses).unwrap();
+        let cat = CategoricalGrid::from_vec(g, sets[..g.len()].iter().map(|&b| FocalSet::from_bits_retain(b)).collect()).unwrap();
+        let fusion = MapFusion::new(&map);
+        let mut decided = CategoricalGrid::filled(map_geom(), FocalSet::EMPTY);
+        let mut dynamic = Raster::filled(map_geom(), false);
+        for obs in [&dense as &dyn cogrid_bgmap::Observation, &cat] {
+            fusion.fuse_decide_into(obs, &mut decided, &mut dynamic).unwrap();
+            let fin = fusion.fuse_mass(obs).unwrap();
+            prop_assert_eq!(&decided, &cogrid_grid::decision::decisions(&fin));
+            let want: Vec<bool> = fin.cells().iter().map(|m| cogrid_dst_core::decision::mostly(m, FocalSet::D)).collect();
+            prop_assert_eq!(dynamic.cells(), &want[..]);
+        }
+    }
+}
+
+#[test]
+fn fuse_decide_buffers_of_the_wrong_size_are_errors() {
+    let fusion = MapFusion::new(&Raster::filled(map_geom(), MapSet::P));
+    let obs = CategoricalGrid::filled(map_geom(), FocalSet::O);
+    let small = GridGeometry::new(10.0, -4.0, RES, 6, 5).unwrap();
+    let mut decided = CategoricalGrid::filled(map_geom(), FocalSet::EMPTY);
+    let mut dynamic = Raster::filled(small, false);
+    assert!(matches!(
+        fusion.fuse_decide_into(&obs, &mut decided, &mut dynamic),
+        Err(BgmapError::GeometryMismatch { .. })
+    ));
+}
