@@ -24,8 +24,8 @@ pub struct PipelineConfig {
     pub resolution: f64,
     /// Refine obstacle points by their per-point SemanticKITTI labels when present. Default true.
     pub use_labels: bool,
-    /// Ground segmentation (defaults; set from code).
-    #[serde(skip)]
+    /// Ground segmentation (`[ground]`, see [`GroundParams`]); values out of
+    /// range are errors.
     pub ground: GroundParams,
     /// Observation settings of vehicle sources (footprint and crop box come from `source.toml`).
     pub vehicle: SensorConfig,
@@ -207,6 +207,9 @@ impl PipelineConfig {
                 "dbscan_min_points must be ≥ 1".into(),
             ));
         }
+        self.ground
+            .validate()
+            .map_err(|e| PipelineError::Config(e.to_string()))?;
         self.vehicle.validate()?;
         self.roadside.validate()?;
         self.map.validate()?;

@@ -48,5 +48,5 @@ pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};
 pub use pipeline::Pipeline;
 pub use report::{CellSummary, FilterScores, MapCounts, PassTimes, Report, PAPER_SCORES};
-pub use source::{FrameScan, FrameSource, RecordingFrames, SimFrames};
+pub use source::{FrameScan, FrameSource, MemoryFrames, RecordingFrames, SimFrames};
 pub use truth::{RasterFn, StaticTruth, Truth, TruthBoxes};

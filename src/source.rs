@@ -178,3 +178,65 @@ impl FrameSource for SimFrames<'_> {
             .collect())
     }
 }
+
+/// Frames held in memory: every frame of another source, loaded once (in
+/// parallel). For benchmarks and repeated runs; a frame is cloned on each
+/// [`FrameSource::load_frame`]. Memory: all points of the sequence (about
+/// 24 bytes per point with labels).
+///
+/// ```
+/// use cogrid::{FrameSource, MemoryFrames, SimFrames};
+/// let mut scenario = cogrid::sim::Scenario::default();
+/// scenario.duration_s = 0.2;
+/// let sim = cogrid::sim::Simulator::new(&scenario).unwrap();
+/// let frames = MemoryFrames::load(&SimFrames::new(&sim)).unwrap();
+/// assert_eq!(frames.frame_count(), 2);
+/// assert_eq!(frames.load_frame(1).unwrap().len(), sim.sources().len());
+/// ```
+pub struct MemoryFrames {
+    infos: Vec<SourceInfo>,
+    frames: Vec<(f64, Vec<FrameScan>)>,
+    unassigned: usize,
+}
+
+impl MemoryFrames {
+    /// Loads every frame of `source`; the first frame that fails to load is the error.
+    pub fn load(source: &dyn FrameSource) -> Result<Self, PipelineError> {
+        use rayon::prelude::*;
+        let frames = (0..source.frame_count())
+            .into_par_iter()
+            .map(|k| Ok((source.frame_time(k), source.load_frame(k)?)))
+            .collect::<Result<_, PipelineError>>()?;
+        Ok(MemoryFrames {
+            infos: source.sources().to_vec(),
+            frames,
+            unassigned: source.unassigned_scans(),
+        })
+    }
+
+    /// Points held, over all frames.
+    pub fn points(&self) -> usize {
+        self.frames
+            .iter()
+            .flat_map(|(_, scans)| scans.iter().map(|s| s.cloud.len()))
+            .sum()
+    }
+}
+
+impl FrameSource for MemoryFrames {
+    fn sources(&self) -> &[SourceInfo] {
+        &self.infos
+    }
+    fn frame_count(&self) -> usize {
+        self.frames.len()
+    }
+    fn frame_time(&self, k: usize) -> f64 {
+        self.frames[k].0
+    }
+    fn load_frame(&self, k: usize) -> Result<Vec<FrameScan>, PipelineError> {
+        Ok(self.frames[k].1.clone())
+    }
+    fn unassigned_scans(&self) -> usize {
+        self.unassigned
+    }
+}

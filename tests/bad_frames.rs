@@ -96,7 +96,17 @@ fn configuration_round_trips_and_rejects_unknown_keys() {
     assert!(PipelineConfig::from_toml_str("no_such_key = 1").is_err());
     assert!(Pipeline::new(PipelineConfig {
         resolution: -1.0,
-        ..c
+        ..c.clone()
     })
     .is_err());
+    // Ground parameters come from TOML too; a value out of range is an error naming it.
+    let g = PipelineConfig::from_toml_str("[ground]\nsectors = 180\nsensor_height = 1.9").unwrap();
+    assert_eq!((g.ground.sectors, g.ground.sensor_height), (180, Some(1.9)));
+    assert!(PipelineConfig::from_toml_str("[ground]\nsector = 180").is_err());
+    let bad = PipelineConfig::from_toml_str("[ground]\nsectors = 0").unwrap();
+    let e = Pipeline::new(bad)
+        .err()
+        .expect("sectors = 0 is rejected")
+        .to_string();
+    assert!(e.contains("sectors"), "{e}");
 }

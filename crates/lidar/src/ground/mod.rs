@@ -57,7 +57,7 @@ pub mod polar;
 pub mod scan;
 mod score;
 
-pub use params::GroundParams;
+pub use params::{GroundParams, GroundParamsError};
 pub use plane::GroundPlane;
 pub use score::{score_semantic_kitti, GroundScore};
 

@@ -10,8 +10,19 @@
 /// use cogrid_lidar::ground::GroundParams;
 /// let p = GroundParams { sensor_height: Some(1.73), ..GroundParams::default() };
 /// assert_eq!(p.sectors, 120);
+/// assert!(p.validate().is_ok());
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// In TOML (serde; absent keys keep their defaults, unknown keys are errors):
+///
+/// ```
+/// use cogrid_lidar::ground::GroundParams;
+/// let p: GroundParams = toml::from_str("sectors = 180\nsensor_height = 1.9").unwrap();
+/// assert_eq!((p.sectors, p.sensor_height, p.range_bin), (180, Some(1.9), 1.0));
+/// assert!(toml::from_str::<GroundParams>("sector = 180").is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct GroundParams {
     // --- polar grid -------------------------------------------------------
     /// Azimuth sectors of the polar grid (each a vertical scan). Default 120 (3°).
@@ -126,7 +137,70 @@ impl Default for GroundParams {
 /// Upper bound on the cells of the polar grid (memory stays below ~200 MB).
 const MAX_CELLS: usize = 2_000_000;
 
+/// A ground parameter outside its valid range (see [`GroundParams::sanitized`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("ground parameter {field} = {value} is out of range (nearest valid: {valid})")]
+pub struct GroundParamsError {
+    /// The parameter's name.
+    pub field: &'static str,
+    /// Its value.
+    pub value: String,
+    /// The value [`GroundParams::sanitized`] would use instead.
+    pub valid: String,
+}
+
 impl GroundParams {
+    /// Checks that every parameter is already valid — that
+    /// [`GroundParams::sanitized`] would change nothing — and names the first
+    /// that is not. For configuration from files, where a silent fix would
+    /// hide a typo.
+    ///
+    /// ```
+    /// use cogrid_lidar::ground::GroundParams;
+    /// let bad = GroundParams { sectors: 0, ..GroundParams::default() };
+    /// let e = bad.validate().unwrap_err();
+    /// assert_eq!((e.field, e.valid.as_str()), ("sectors", "3"));
+    /// ```
+    pub fn validate(&self) -> Result<(), GroundParamsError> {
+        let s = self.sanitized();
+        macro_rules! check {
+            ($($f:ident),*) => {$(
+                if format!("{:?}", self.$f) != format!("{:?}", s.$f) {
+                    return Err(GroundParamsError {
+                        field: stringify!($f),
+                        value: format!("{:?}", self.$f),
+                        valid: format!("{:?}", s.$f),
+                    });
+                }
+            )*};
+        }
+        check!(
+            sectors,
+            range_bin,
+            min_range,
+            max_range,
+            sensor_height,
+            near_field_radius,
+            max_tilt_deg,
+            max_step,
+            max_slope_deg,
+            max_plane_deviation_deg,
+            slope_smoothing,
+            candidate_band,
+            data_weight,
+            saturation_points,
+            smoothness,
+            upper_bound_weight,
+            prior_weight,
+            lbp_iterations,
+            lbp_rounds,
+            outlier_height,
+            discontinuity,
+            ground_threshold
+        );
+        Ok(())
+    }
+
     /// The parameters made safe to use: counts at least 1, lengths positive and
     /// ordered, fractions in range, at most about two million grid cells (the
     /// range bin grows if needed). Non-finite values fall back to the defaults.
