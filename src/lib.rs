@@ -38,6 +38,7 @@ mod pipeline;
 mod report;
 mod scoring;
 mod source;
+mod tracker;
 mod truth;
 
 pub use config::{EvalConfig, OutputConfig, PipelineConfig};
@@ -47,6 +48,9 @@ pub use margin::uncertain_borders;
 pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};
 pub use pipeline::Pipeline;
-pub use report::{CellSummary, FilterScores, MapCounts, PassTimes, Report, PAPER_SCORES};
+pub use report::{
+    CellSummary, FilterScores, MapCounts, PassTimes, Report, TrackingScores, PAPER_SCORES,
+};
 pub use source::{FrameScan, FrameSource, MemoryFrames, RecordingFrames, SimFrames};
+pub use tracker::{ObjectTracker, TrackedObject};
 pub use truth::{RasterFn, StaticTruth, Truth, TruthBoxes};

@@ -18,7 +18,8 @@ use std::io::Write;
 
 use crate::config::OutputConfig;
 use crate::report::Report;
-use crate::PipelineError;
+use crate::{FrameSource, PipelineError, TrackedObject};
+use cogrid_eval::Object;
 
 /// Width (pixels) of each picture of the contact sheet.
 const SHEET_TILE: u32 = 360;
@@ -64,6 +65,55 @@ impl Outputs {
             self.dir.join("background_map.png"),
         )?;
         cogrid_grid::io::save_map(map, self.dir.join("background_map.npy"))?;
+        Ok(())
+    }
+
+    /// `dynamic_objects.csv`: every final grid's dynamic objects with their
+    /// track ids (`frame,time,id,x,y,cells,min_x,min_y,max_x,max_y`; ENU m).
+    pub fn dynamic_objects(
+        &self,
+        objects: &[TrackedObject],
+        frames: &dyn FrameSource,
+    ) -> Result<(), PipelineError> {
+        write_atomic(&self.dir.join("dynamic_objects.csv"), |w| {
+            writeln!(w, "frame,time,id,x,y,cells,min_x,min_y,max_x,max_y")?;
+            for t in objects {
+                let (o, e) = (&t.object, &t.object.extent);
+                writeln!(
+                    w,
+                    "{},{},{},{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3}",
+                    t.frame,
+                    frames.frame_time(t.frame),
+                    t.id,
+                    o.x,
+                    o.y,
+                    o.cells,
+                    e.min_x,
+                    e.min_y,
+                    e.max_x,
+                    e.max_y
+                )?;
+            }
+            Ok(())
+        })?;
+        Ok(())
+    }
+
+    /// `static_objects.csv`: the background map's static objects
+    /// (`x,y,cells,min_x,min_y,max_x,max_y`; ENU m).
+    pub fn static_objects(&self, objects: &[Object]) -> Result<(), PipelineError> {
+        write_atomic(&self.dir.join("static_objects.csv"), |w| {
+            writeln!(w, "x,y,cells,min_x,min_y,max_x,max_y")?;
+            for o in objects {
+                let e = &o.extent;
+                writeln!(
+                    w,
+                    "{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3}",
+                    o.x, o.y, o.cells, e.min_x, e.min_y, e.max_x, e.max_y
+                )?;
+            }
+            Ok(())
+        })?;
         Ok(())
     }
 

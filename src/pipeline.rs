@@ -18,7 +18,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::observe_pass::{observe_all, FrameObservation, Observed};
 use crate::outputs::Outputs;
 use crate::report::{FilterScores, PassTimes, Report};
-use crate::{FrameSource, PipelineConfig, PipelineError, Truth};
+use crate::{FrameSource, ObjectTracker, PipelineConfig, PipelineError, TrackedObject, Truth};
 
 /// The whole method, configured once, run on any [`FrameSource`].
 ///
@@ -154,6 +154,7 @@ impl Pipeline {
             None => (None, None),
         };
         outputs.background_map(&map)?;
+        outputs.static_objects(&statics)?;
         let first_obs = observed
             .fused
             .iter()
@@ -304,13 +305,19 @@ fn final_pass(
         roi_window,
     )?;
     let mut sheet = crate::outputs::Sheet::default();
+    let mut tracker = ObjectTracker::new(protocol.gate);
+    let mut all_objects: Vec<TrackedObject> = Vec::new();
     let mut per_frame = |k: usize, final_grid: FinalGrid<'_>| -> Result<(), PipelineError> {
         let objects: Vec<Object> = match &final_grid {
             FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
             FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
         };
+        let tracked = tracker.step(k, &objects)?;
         let cat = final_grid.decided();
-        scorer.add(k, &objects, &cat)?;
+        scorer.add(k, &tracked, &cat)?;
+        if outputs.is_some() {
+            all_objects.extend_from_slice(&tracked);
+        }
         if let Some(out) = outputs {
             if let Some(f) = observed.fused[k].as_ref() {
                 out.frame_pictures(
@@ -379,8 +386,9 @@ fn final_pass(
     }
     if let Some(out) = outputs {
         out.contact_sheet(&sheet)?;
+        out.dynamic_objects(&all_objects, frames)?;
     }
-    Ok(scorer.finish(mode))
+    scorer.finish(mode)
 }
 
 /// A final grid of either kind.

@@ -76,6 +76,34 @@ pub struct FilterScores {
     pub dynamic_objects: Option<DetectionReport>,
     /// Final-grid cells against the truth raster.
     pub cells: Option<CellSummary>,
+    /// Tracking metrics of the dynamic objects with their track ids
+    /// ([`crate::ObjectTracker`]) against the truth's ids.
+    pub tracking: Option<TrackingScores>,
+}
+
+/// Tracking metrics of one filter mode (same ROI and gate as the detection scores).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TrackingScores {
+    /// CLEAR MOT accuracy, `1 − (misses + switches + FP) / truth`.
+    pub mota: Option<f64>,
+    /// Mean matched distance (m).
+    pub motp: Option<f64>,
+    /// Identity switches.
+    pub id_switches: usize,
+    /// Fragmentations (tracked → missed → tracked).
+    pub fragmentations: usize,
+    /// Truth objects tracked in ≥ 80 % of their frames.
+    pub mostly_tracked: usize,
+    /// Truth objects tracked in < 20 % of their frames.
+    pub mostly_lost: usize,
+    /// Identity F1.
+    pub idf1: Option<f64>,
+    /// HOTA (similarity 1 − d / gate).
+    pub hota: f64,
+    /// HOTA's detection accuracy.
+    pub det_a: f64,
+    /// HOTA's association accuracy.
+    pub ass_a: f64,
 }
 
 /// Cell counts of the background map per class.
@@ -220,6 +248,22 @@ impl Report {
                 "  cogrid, static (background map)               {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
                 t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
             );
+        }
+        if self.filters.iter().any(|f| f.tracking.is_some()) {
+            s += "\ntracking (track ids by frame-to-frame association)   MOTA    MOTP   IDF1    HOTA   switches\n";
+            for fs in &self.filters {
+                if let Some(t) = &fs.tracking {
+                    s += &format!(
+                        "  cogrid, dynamic, filter {:<16}         {:>6}  {:>6}  {:>6}  {:.3}  {:>6}\n",
+                        format!("{:?}", fs.mode),
+                        f(t.mota),
+                        f(t.motp),
+                        f(t.idf1),
+                        t.hota,
+                        t.id_switches
+                    );
+                }
+            }
         }
         let cells: Vec<(String, &CellSummary)> = self
             .map_cells

@@ -14,10 +14,14 @@
 use cogrid_dst_core::MapSet;
 use cogrid_eval::cells::{decide_focal, decide_map, score_background_map, score_cells, CellScores};
 use cogrid_eval::truth::TruthBox;
-use cogrid_eval::{DetectionAccumulator, Object, Protocol};
+use cogrid_eval::{
+    assign, clear_mot, hota, identity, DetectionAccumulator, Protocol, RoiMode, Tracked,
+    TrackingFrame,
+};
 use cogrid_grid::{CategoricalGrid, GridGeometry, Lattice, MapGrid, Raster};
 
-use crate::report::{CellSummary, FilterScores};
+use crate::report::{CellSummary, FilterScores, TrackingScores};
+use crate::tracker::TrackedObject;
 use crate::truth::{RasterFn, StaticTruth};
 use crate::{FrameSource, PipelineError, Truth};
 
@@ -37,6 +41,7 @@ pub struct FrameScorer<'p, 't, 'f> {
     confusion: [[u64; 5]; 4],
     cell_frames: usize,
     scored_frames: usize,
+    tracking: Vec<TrackingFrame>,
 }
 
 impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
@@ -62,6 +67,7 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
             confusion: [[0; 5]; 4],
             cell_frames: 0,
             scored_frames: 0,
+            tracking: Vec::new(),
         })
     }
 
@@ -83,9 +89,11 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
     pub fn add(
         &mut self,
         k: usize,
-        objects: &[Object],
+        tracked: &[TrackedObject],
         final_grid: &CategoricalGrid,
     ) -> Result<(), PipelineError> {
+        let objects: Vec<cogrid_eval::Object> = tracked.iter().map(|t| t.object).collect();
+        let objects = &objects[..];
         let Some(truth) = self.truth else {
             return Ok(());
         };
@@ -100,6 +108,8 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         let acc = self.detections.as_mut().expect("present with truth");
         self.protocol
             .add_frame_ignoring(acc, k as u64, objects, &boxes, &ignored)?;
+        self.tracking
+            .push(self.tracking_frame(k, tracked, &boxes, &ignored)?);
         if let Some(raster) = &truth.raster {
             if self.cell_every > 0 && k % self.cell_every == 0 {
                 let ov = Lattice::new(self.cell_window.resolution)?
@@ -114,15 +124,74 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         Ok(())
     }
 
+    /// Frame `k` for the tracking metrics, with the detection protocol's ROI:
+    /// truth with its ids; the tracked objects, less those the joint gated
+    /// assignment gives to don't-care truth.
+    fn tracking_frame(
+        &self,
+        k: usize,
+        tracked: &[TrackedObject],
+        boxes: &[TruthBox],
+        ignored: &[TruthBox],
+    ) -> Result<TrackingFrame, PipelineError> {
+        let p = self.protocol;
+        let inside = |x: f64, y: f64| p.roi.as_ref().is_none_or(|r| r.contains(x, y));
+        let truth_inside = |b: &&TruthBox| p.roi_mode == RoiMode::ObjectsOnly || inside(b.x, b.y);
+        let truth: Vec<&TruthBox> = boxes.iter().filter(truth_inside).collect();
+        let ignored: Vec<&TruthBox> = ignored.iter().filter(truth_inside).collect();
+        let hyps: Vec<&TrackedObject> = tracked
+            .iter()
+            .filter(|t| inside(t.object.x, t.object.y))
+            .collect();
+        let all: Vec<[f64; 2]> = truth.iter().chain(&ignored).map(|b| [b.x, b.y]).collect();
+        let centres: Vec<[f64; 2]> = hyps.iter().map(|t| [t.object.x, t.object.y]).collect();
+        let a = assign(&all, &centres, p.gate)?;
+        let mut dont_care = vec![false; hyps.len()];
+        for m in a.matches.iter().filter(|m| m.truth >= truth.len()) {
+            dont_care[m.detection] = true;
+        }
+        Ok(TrackingFrame {
+            frame: k as u64,
+            truth: truth.iter().map(|b| Tracked::new(b.id, b.x, b.y)).collect(),
+            hypotheses: hyps
+                .iter()
+                .zip(dont_care)
+                .filter(|(_, d)| !d)
+                .map(|(t, _)| Tracked::new(t.id, t.object.x, t.object.y))
+                .collect(),
+        })
+    }
+
     /// The scores of this mode.
-    pub fn finish(self, mode: cogrid_bgmap::FilterMode) -> FilterScores {
-        FilterScores {
+    pub fn finish(self, mode: cogrid_bgmap::FilterMode) -> Result<FilterScores, PipelineError> {
+        let tracking = if self.tracking.is_empty() {
+            None
+        } else {
+            let gate = self.protocol.gate;
+            let m = clear_mot(&self.tracking, gate)?;
+            let id = identity(&self.tracking, gate)?;
+            let h = hota(&self.tracking, gate.distance)?;
+            Some(TrackingScores {
+                mota: m.mota,
+                motp: m.motp,
+                id_switches: m.num_switches,
+                fragmentations: m.num_fragmentations,
+                mostly_tracked: m.mostly_tracked,
+                mostly_lost: m.mostly_lost,
+                idf1: id.idf1,
+                hota: h.hota,
+                det_a: h.det_a,
+                ass_a: h.ass_a,
+            })
+        };
+        Ok(FilterScores {
+            tracking,
             mode,
             scored_frames: self.scored_frames,
             dynamic_objects: self.detections.map(|a| a.finish()),
             cells: (self.cell_frames > 0)
                 .then(|| CellSummary::from_confusion(self.confusion, self.cell_frames)),
-        }
+        })
     }
 }
 
@@ -153,7 +222,7 @@ fn static_box(frame: u64, time: f64, id: u64, s: &StaticTruth) -> TruthBox {
 /// Static objects of the background map against parked cars present over the whole sequence.
 pub fn score_statics(
     protocol: &Protocol,
-    statics: &[Object],
+    statics: &[cogrid_eval::Object],
     truth: &Truth<'_>,
     frames: &dyn FrameSource,
 ) -> Result<cogrid_eval::DetectionReport, PipelineError> {

@@ -53,6 +53,10 @@ fn a_short_scenario_maps_and_scores() {
         "map accuracy on decided cells {:?}",
         map.accuracy_decided
     );
+    // Track ids from frame-to-frame association: MOTA measured 0.921, IDF1 0.912.
+    let tracking = report.filters[0].tracking.as_ref().unwrap();
+    assert!(tracking.mota.unwrap() >= 0.85, "MOTA {:?}", tracking.mota);
+    assert!(tracking.idf1.unwrap() >= 0.85, "IDF1 {:?}", tracking.idf1);
     let iou = report.filters[0].cells.as_ref().unwrap().iou;
     assert!(iou[0].unwrap() >= 0.9, "passable IoU {:?}", iou[0]);
     for f in [
@@ -61,9 +65,16 @@ fn a_short_scenario_maps_and_scores() {
         "final_grid_0050.png",
         "fused_observation_0050.png",
         "metrics.json",
+        "dynamic_objects.csv",
+        "static_objects.csv",
     ] {
         assert!(out.path().join(f).exists(), "{f} written");
     }
+    // One line per dynamic object of every frame, as many as were detected.
+    let csv = std::fs::read_to_string(out.path().join("dynamic_objects.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows.len() >= dynamic.tp + dynamic.fp, "{} rows", rows.len());
+    assert!(rows.iter().all(|r| r.split(',').count() == 10));
     let map = cogrid::grid::io::load_map(out.path().join("background_map.npy")).unwrap();
     let (a, b) = (map.geometry(), &report.map_geometry);
     assert_eq!((a.width, a.height), (b.width, b.height));
