@@ -311,6 +311,7 @@ fn final_pass(
         let objects: Vec<Object> = match &final_grid {
             FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
             FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
+            FinalGrid::Decided(_, dynamic) => extract_objects(dynamic, |&d| d, dbscan)?,
         };
         let tracked = tracker.step(k, &objects)?;
         let cat = final_grid.decided();
@@ -364,6 +365,9 @@ fn final_pass(
                 FocalSet::THETA,
             );
             let mut err = None;
+            // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
+            let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
+            let mut dynamic = Raster::filled(window, false);
             filter_sequence(
                 window,
                 &params,
@@ -373,8 +377,8 @@ fn final_pass(
                     if observed.fused[k].is_none() {
                         return Ok(());
                     }
-                    let fin = wfusion.fuse_mass(state)?;
-                    per_frame(k, FinalGrid::Dense(&fin)).map_err(|e| {
+                    wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
+                    per_frame(k, FinalGrid::Decided(&decided, &dynamic)).map_err(|e| {
                         let msg = e.to_string();
                         err = Some(e);
                         cogrid_bgmap::BgmapError::Source(msg.into())
@@ -391,16 +395,17 @@ fn final_pass(
     scorer.finish(mode)
 }
 
-/// A final grid of either kind.
+/// A final grid: binary, dense, or already decided (with its "mostly dynamic" flags).
 enum FinalGrid<'a> {
     Categorical(&'a CategoricalGrid),
     Dense(&'a cogrid_grid::MassGrid),
+    Decided(&'a CategoricalGrid, &'a Raster<bool>),
 }
 
 impl FinalGrid<'_> {
     fn decided(&self) -> std::borrow::Cow<'_, CategoricalGrid> {
         match self {
-            FinalGrid::Categorical(g) => std::borrow::Cow::Borrowed(*g),
+            FinalGrid::Categorical(g) | FinalGrid::Decided(g, _) => std::borrow::Cow::Borrowed(*g),
             FinalGrid::Dense(g) => std::borrow::Cow::Owned(cogrid_grid::decision::decisions(g)),
         }
     }
@@ -428,5 +433,9 @@ impl cogrid_bgmap::Observation for ObsRef<'_> {
     }
     fn masses(&self, row: usize, col: usize, out: &mut [cogrid_dst_core::Mass]) {
         self.inner().masses(row, col, out)
+    }
+    fn sets(&self, row: usize, col: usize, out: &mut [FocalSet]) -> bool {
+        // Forwarded, so binary observations keep bgmap's binary fast paths.
+        self.inner().sets(row, col, out)
     }
 }
