@@ -34,6 +34,7 @@ mod margin;
 mod memory;
 mod observe_pass;
 mod outputs;
+mod overlay;
 mod pipeline;
 mod report;
 mod scoring;

@@ -117,6 +117,22 @@ impl Outputs {
         Ok(())
     }
 
+    /// `objects_NNNN.png`: frame `k`'s final grid on the ROI's box (2 pixels
+    /// per cell) with its truth and objects as scored by the gated assignment.
+    pub fn evaluation_picture(
+        &self,
+        k: usize,
+        grid: &CategoricalGrid,
+        objects: &[Object],
+        truth: &[cogrid_eval::truth::TruthBox],
+        ignored: &[cogrid_eval::truth::TruthBox],
+        gate: cogrid_eval::Gate,
+    ) -> Result<(), PipelineError> {
+        let img = crate::overlay::evaluation_picture(grid, objects, truth, ignored, gate, 2)?;
+        save_png(&img, self.dir.join(format!("objects_{k:04}.png")))?;
+        Ok(())
+    }
+
     /// A truth raster (codes 0–4) drawn in the same colours.
     pub fn truth_picture(&self, truth: &Raster<u8>, name: &str) -> Result<(), PipelineError> {
         let set = |c: &u8| match c {

@@ -316,8 +316,20 @@ fn final_pass(
         let tracked = tracker.step(k, &objects)?;
         let cat = final_grid.decided();
         scorer.add(k, &tracked, &cat)?;
-        if outputs.is_some() {
+        if let Some(out) = outputs {
             all_objects.extend_from_slice(&tracked);
+            if cfg.output.frames.contains(&k) {
+                let ov = Lattice::new(cfg.resolution)?.overlap(cat.geometry(), &roi_window)?;
+                let (truth, ignored) = scorer.truth_of(k).unwrap_or_default();
+                out.evaluation_picture(
+                    k,
+                    &cat.window(ov.in_a)?,
+                    &objects,
+                    &truth,
+                    &ignored,
+                    protocol.gate,
+                )?;
+            }
         }
         if let Some(out) = outputs {
             if let Some(f) = observed.fused[k].as_ref() {

@@ -85,6 +85,19 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         (boxes, ignored)
     }
 
+    /// The truth of frame `k` and its don't-care part; `None` without truth
+    /// or outside the truth's time span.
+    pub fn truth_of(&self, k: usize) -> Option<(Vec<TruthBox>, Vec<TruthBox>)> {
+        let truth = self.truth?;
+        let t = self.frames.frame_time(k);
+        if let Some([from, to]) = truth.span {
+            if t < from - 1e-6 || t > to + 1e-6 {
+                return None;
+            }
+        }
+        Some(self.dynamic_truth(truth, k))
+    }
+
     /// Adds frame `k`: its dynamic objects and its final grid (decided).
     pub fn add(
         &mut self,
@@ -97,14 +110,10 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         let Some(truth) = self.truth else {
             return Ok(());
         };
-        let t = self.frames.frame_time(k);
-        if let Some([from, to]) = truth.span {
-            if t < from - 1e-6 || t > to + 1e-6 {
-                return Ok(());
-            }
-        }
+        let Some((boxes, ignored)) = self.truth_of(k) else {
+            return Ok(());
+        };
         self.scored_frames += 1;
-        let (boxes, ignored) = self.dynamic_truth(truth, k);
         let acc = self.detections.as_mut().expect("present with truth");
         self.protocol
             .add_frame_ignoring(acc, k as u64, objects, &boxes, &ignored)?;

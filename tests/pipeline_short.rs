@@ -64,6 +64,7 @@ fn a_short_scenario_maps_and_scores() {
         "background_map.npy",
         "final_grid_0050.png",
         "fused_observation_0050.png",
+        "objects_0050.png",
         "metrics.json",
         "dynamic_objects.csv",
         "static_objects.csv",
