@@ -51,6 +51,8 @@ mod params;
 pub mod runs;
 pub mod smoother;
 mod step_tables;
+#[cfg(test)]
+mod test_support;
 
 pub use accumulator::RunAccumulator;
 pub use background::accumulate_sequence;

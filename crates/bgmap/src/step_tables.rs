@@ -134,15 +134,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        proptest::collection::vec((0usize..16, 0.0f32..1.0), 1..8).prop_map(|pairs| {
-            let s: f32 = pairs.iter().map(|p| p.1).sum::<f32>() + 1e-3;
-            let mut a = [0.0f32; 16];
-            for (i, w) in pairs {
-                a[i] += w / s;
-            }
-            a[15] += 1e-3 / s;
-            Mass::from_array_unchecked(a)
-        })
+        crate::test_support::sparse_mass(8)
     }
 
     fn params(a: f32, ad: f32, to_free: bool, conj: bool) -> FilterParams {
