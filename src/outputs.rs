@@ -192,7 +192,7 @@ impl Outputs {
             )?;
         }
         let every = self.config.contact_sheet_every;
-        if every > 0 && k % every == 0 {
+        if every > 0 && k.is_multiple_of(every) {
             let opts = RenderOptions {
                 scale: 1,
                 legend: Legend::None,

@@ -120,7 +120,7 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         self.tracking
             .push(self.tracking_frame(k, tracked, &boxes, &ignored)?);
         if let Some(raster) = &truth.raster {
-            if self.cell_every > 0 && k % self.cell_every == 0 {
+            if self.cell_every > 0 && k.is_multiple_of(self.cell_every) {
                 let ov = Lattice::new(self.cell_window.resolution)?
                     .overlap(final_grid.geometry(), &self.cell_window)?;
                 let grid = final_grid.window(ov.in_a)?;
