@@ -33,7 +33,7 @@ fn frame(t: usize) -> CategoricalGrid {
     for r in 0..H {
         for wc in 0..30 {
             let c = c0 + wc;
-            let a = if (c * 7 + r * 3 + t) % 23 == 0 {
+            let a = if (c * 7 + r * 3 + t).is_multiple_of(23) {
                 FocalSet::THETA
             } else if is_wall(c, r) {
                 FocalSet::I
