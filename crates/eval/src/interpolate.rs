@@ -80,23 +80,35 @@ fn tracks(
     Ok(by_id)
 }
 
-/// The box of one track at parameter `t`, if `t` is within its key range.
-fn at(track: &[&TruthBox], t: f64, param: &impl Fn(&TruthBox) -> f64) -> Option<TruthBox> {
+/// The box of one track at parameter `t`, if `t` is within its key range
+/// (widened by `tol`); a `t` within `tol` of a key takes that key's box.
+fn at(
+    track: &[&TruthBox],
+    t: f64,
+    param: &impl Fn(&TruthBox) -> f64,
+    tol: f64,
+) -> Option<TruthBox> {
     let first = param(track.first()?);
     let last = param(track.last()?);
-    if !(first..=last).contains(&t) {
+    if t < first - tol || t > last + tol {
         return None;
     }
-    // first key with param ≥ t
-    let j = track.partition_point(|k| param(k) < t);
-    let b = track[j];
-    if param(b) == t {
-        return Some(b.clone());
+    let t = t.clamp(first, last);
+    // first key with param ≥ t − tol
+    let j = track.partition_point(|k| param(k) < t - tol);
+    if j < track.len() && (param(track[j]) - t).abs() <= tol {
+        return Some(track[j].clone());
     }
-    let a = track[j - 1];
+    // No key within tol: first < t − tol and last > t + tol, so 0 < j < len.
+    let (a, b) = (track[j - 1], track[j]);
     let w = (t - param(a)) / (param(b) - param(a));
     Some(lerp_box(a, b, w))
 }
+
+/// Frame times within this many seconds of a key frame's time are that key
+/// frame ([`interpolate_times`]): times computed in two places (a clock's
+/// ticks, a text file) differ in their last bits.
+pub const TIME_TOLERANCE: f64 = 1e-6;
 
 /// Interpolates key-frame boxes to the given frames, by frame index.
 ///
@@ -120,7 +132,7 @@ pub fn interpolate_frames(
     let mut out = Vec::new();
     for f in frames {
         for track in tracks.values() {
-            if let Some(mut b) = at(track, f as f64, &param) {
+            if let Some(mut b) = at(track, f as f64, &param, 0.0) {
                 b.frame = f;
                 out.push(b);
             }
@@ -131,7 +143,23 @@ pub fn interpolate_frames(
 
 /// Interpolates key-frame boxes to the given `(frame, time)` pairs, by time (s).
 ///
-/// Output boxes carry the target frame and time. Errors on a non-finite time.
+/// Output boxes carry the target frame and time. A frame time within
+/// [`TIME_TOLERANCE`] of a key's time takes the key's box (so the last key
+/// frame is not lost to rounding); beyond the first and last keys there is no
+/// extrapolation. Errors on a non-finite time.
+///
+/// ```
+/// use cogrid_eval::interpolate::interpolate_times;
+/// use cogrid_eval::truth::TruthBox;
+/// let key = |frame: u64, time: f64, x: f64| TruthBox { frame, time, id: 1,
+///     class: "car".into(), x, y: 0.0, heading: 0.0, length: 4.0, width: 2.0, moving: true };
+/// // 29 × 0.1 is 2.9000000000000004: the frame at 2.9 still gets the last key.
+/// let keys = [key(0, 0.0, 0.0), key(29, 29.0 * 0.1, 29.0)];
+/// let seq = interpolate_times(&keys, &[(10, 1.0), (29, 2.9), (30, 3.0)]).unwrap();
+/// assert!((seq.at(10)[0].x - 10.0).abs() < 1e-9);
+/// assert_eq!(seq.at(29)[0].x, 29.0);
+/// assert!(seq.at(30).is_empty()); // no extrapolation
+/// ```
 pub fn interpolate_times(
     keys: &[TruthBox],
     frames: &[(u64, f64)],
@@ -142,7 +170,7 @@ pub fn interpolate_times(
     for &(f, t) in frames {
         crate::error::finite(t, || format!("time of frame {f}"))?;
         for track in tracks.values() {
-            if let Some(mut b) = at(track, t, &param) {
+            if let Some(mut b) = at(track, t, &param, TIME_TOLERANCE) {
                 b.frame = f;
                 b.time = t;
                 out.push(b);
