@@ -125,3 +125,41 @@ proptest! {
         prop_assert_eq!(out.ground_z.len(), c.len());
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Parameters survive TOML both ways; a valid set validates, and a set
+    /// `validate` rejects is one `sanitized` changes (the field it names).
+    #[test]
+    fn params_round_trip_through_toml_and_validate_as_sanitized(
+        sectors in 0usize..5000,
+        range_bin in -1.0f32..3.0,
+        height in proptest::option::of(0.5f32..3.0),
+        smoothing in -0.5f32..1.5,
+        rounds in 0usize..200,
+        threshold in -0.5f32..0.5,
+    ) {
+        let p = GroundParams {
+            sectors,
+            range_bin,
+            sensor_height: height,
+            slope_smoothing: smoothing,
+            lbp_rounds: rounds,
+            ground_threshold: threshold,
+            ..GroundParams::default()
+        };
+        let text = toml::to_string(&p).unwrap();
+        let back: GroundParams = toml::from_str(&text).unwrap();
+        prop_assert_eq!(&back, &p);
+        match p.validate() {
+            Ok(()) => prop_assert_eq!(p.sanitized(), p),
+            Err(e) => {
+                prop_assert_ne!(p.sanitized(), p.clone());
+                let s = p.sanitized();
+                prop_assert!(s.validate().is_ok(), "sanitized parameters validate");
+                prop_assert!(["sectors", "range_bin", "max_range", "slope_smoothing", "lbp_rounds"].contains(&e.field), "{}", e);
+            }
+        }
+    }
+}
