@@ -56,7 +56,7 @@ pub(crate) fn decode_xyzi(
 }
 
 fn check_bin_size(path: &Path, len: usize) -> Result<(), LidarError> {
-    if len % 16 != 0 {
+    if !len.is_multiple_of(16) {
         return Err(LidarError::malformed(
             path,
             format!("size {len} bytes is not a multiple of 16 (4 f32 per point)"),
@@ -94,7 +94,7 @@ pub fn write_bin(path: impl AsRef<Path>, cloud: &PointCloud) -> Result<(), Lidar
 }
 
 fn decode_labels(path: &Path, bytes: &[u8]) -> Result<(Vec<u16>, Vec<u16>), LidarError> {
-    if bytes.len() % 4 != 0 {
+    if !bytes.len().is_multiple_of(4) {
         return Err(LidarError::malformed(
             path,
             format!("size {} bytes is not a multiple of 4", bytes.len()),

@@ -145,7 +145,7 @@ pub fn rings_from_organised(
     column_major: bool,
     first_is_top: bool,
 ) -> Result<Vec<u16>, RingError> {
-    if beams == 0 || len % beams != 0 {
+    if beams == 0 || !len.is_multiple_of(beams) {
         return Err(RingError::NotOrganised { len, beams });
     }
     let columns = len / beams;
