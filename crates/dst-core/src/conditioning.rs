@@ -16,16 +16,10 @@ use crate::{FocalSet, Mass, MassError};
 /// assert!(condition(&Mass::categorical(FocalSet::I), FocalSet::P).is_err());
 /// ```
 pub fn condition(m: &Mass, b: FocalSet) -> Result<Mass, MassError> {
-    let mut out = *condition_unnormalised(m, b).as_array();
-    let pl: f32 = out[1..].iter().sum();
-    if pl <= 0.0 {
-        return Err(MassError::ZeroPlausibility(b.to_string()));
-    }
-    out[0] = 0.0;
-    for x in &mut out[1..] {
-        *x /= pl;
-    }
-    Ok(Mass::from_array_unchecked(out))
+    // The mass left off ∅ is Pl(B); normalising by it fails only when it is 0.
+    condition_unnormalised(m, b)
+        .normalised()
+        .map_err(|_| MassError::ZeroPlausibility(b.to_string()))
 }
 
 /// Unnormalised conditioning: m(A ‖ B) = Σ_{C ∩ B = A} m(C), the mass

@@ -166,27 +166,28 @@ impl FocalSet {
 impl core::fmt::Display for FocalSet {
     /// Writes the set's name where it has one, else its atoms: `{F,I}`.
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        if let Some(n) = self.name() {
-            return f.write_str(n);
-        }
-        f.write_str("{")?;
-        let mut first = true;
-        for (atom, c) in [
-            (FocalSet::F, "F"),
-            (FocalSet::I, "I"),
-            (FocalSet::S, "S"),
-            (FocalSet::D, "D"),
-        ] {
-            if self.contains(atom) {
-                if !first {
-                    f.write_str(",")?;
-                }
-                f.write_str(c)?;
-                first = false;
-            }
-        }
-        f.write_str("}")
+        write_set(f, self.name(), self.atoms().filter_map(FocalSet::name))
     }
+}
+
+/// Writes a set's `name` if it has one, else its atoms' names in braces: `{F,I}`.
+/// Shared by the displays of [`FocalSet`] and [`crate::MapSet`].
+pub(crate) fn write_set<'a>(
+    f: &mut core::fmt::Formatter<'_>,
+    name: Option<&str>,
+    atoms: impl Iterator<Item = &'a str>,
+) -> core::fmt::Result {
+    if let Some(n) = name {
+        return f.write_str(n);
+    }
+    f.write_str("{")?;
+    for (k, c) in atoms.enumerate() {
+        if k > 0 {
+            f.write_str(",")?;
+        }
+        f.write_str(c)?;
+    }
+    f.write_str("}")
 }
 
 impl core::fmt::Debug for FocalSet {

@@ -2,6 +2,8 @@
 
 use bitflags::bitflags;
 
+use crate::focal::write_set;
+use crate::mass::{check_sum, check_value};
 use crate::{FocalSet, Mass, MassError, MASS_TOLERANCE};
 
 bitflags! {
@@ -127,21 +129,8 @@ impl MapSet {
 impl core::fmt::Display for MapSet {
     /// Writes the set's name where it has one, else its atoms: `{I,S}`.
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        if let Some(n) = self.name() {
-            return f.write_str(n);
-        }
-        f.write_str("{")?;
-        let mut first = true;
-        for (atom, c) in [(MapSet::P, "P"), (MapSet::I, "I"), (MapSet::S, "S")] {
-            if self.contains(atom) {
-                if !first {
-                    f.write_str(",")?;
-                }
-                f.write_str(c)?;
-                first = false;
-            }
-        }
-        f.write_str("}")
+        let atoms = MapSet::ATOMS.into_iter().filter(|a| self.contains(*a));
+        write_set(f, self.name(), atoms.filter_map(MapSet::name))
     }
 }
 
@@ -207,7 +196,7 @@ impl MapMass {
                     value: a.bits(),
                 });
             }
-            check_map_value(a, v)?;
+            check_value(a, v)?;
             m[a.index()] += v;
         }
         MapMass::from_array(m)
@@ -217,15 +206,10 @@ impl MapMass {
     pub fn from_array(m: [f32; 8]) -> Result<MapMass, MassError> {
         let mut sum = 0.0f32;
         for (i, &v) in m.iter().enumerate() {
-            check_map_value(MapSet::from_bits_retain(i as u8), v)?;
+            check_value(MapSet::from_bits_retain(i as u8), v)?;
             sum += v;
         }
-        if (sum - 1.0).abs() > MASS_TOLERANCE {
-            return Err(MassError::NotNormalised {
-                sum,
-                tolerance: MASS_TOLERANCE,
-            });
-        }
+        check_sum(sum)?;
         Ok(MapMass { m })
     }
 
@@ -302,20 +286,4 @@ impl Mass {
         }
         MapMass { m }
     }
-}
-
-fn check_map_value(a: MapSet, v: f32) -> Result<(), MassError> {
-    if !v.is_finite() {
-        return Err(MassError::NotFinite {
-            set: a.to_string(),
-            value: v,
-        });
-    }
-    if v < 0.0 {
-        return Err(MassError::Negative {
-            set: a.to_string(),
-            value: v,
-        });
-    }
-    Ok(())
 }

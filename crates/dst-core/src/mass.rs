@@ -94,12 +94,7 @@ impl Mass {
             check_value(FocalSet::from_bits_retain(i as u8), v)?;
             sum += v;
         }
-        if (sum - 1.0).abs() > MASS_TOLERANCE {
-            return Err(MassError::NotNormalised {
-                sum,
-                tolerance: MASS_TOLERANCE,
-            });
-        }
+        check_sum(sum)?;
         Ok(Mass { m })
     }
 
@@ -205,8 +200,9 @@ pub(crate) fn check_in_theta(k: usize, a: FocalSet) -> Result<(), MassError> {
     }
 }
 
-/// A mass value must be finite and non-negative.
-pub(crate) fn check_value(a: FocalSet, v: f32) -> Result<(), MassError> {
+/// A mass value must be finite and non-negative; `a` is its set (on Θ or Θ_M),
+/// displayed in the error.
+pub(crate) fn check_value(a: impl core::fmt::Display, v: f32) -> Result<(), MassError> {
     if !v.is_finite() {
         return Err(MassError::NotFinite {
             set: a.to_string(),
@@ -220,6 +216,18 @@ pub(crate) fn check_value(a: FocalSet, v: f32) -> Result<(), MassError> {
         });
     }
     Ok(())
+}
+
+/// The masses' sum must be 1 within [`MASS_TOLERANCE`].
+pub(crate) fn check_sum(sum: f32) -> Result<(), MassError> {
+    if (sum - 1.0).abs() > MASS_TOLERANCE {
+        Err(MassError::NotNormalised {
+            sum,
+            tolerance: MASS_TOLERANCE,
+        })
+    } else {
+        Ok(())
+    }
 }
 
 impl core::fmt::Debug for Mass {

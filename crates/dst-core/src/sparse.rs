@@ -6,8 +6,8 @@
 
 use smallvec::SmallVec;
 
-use crate::mass::{check_in_theta, check_value};
-use crate::{FocalSet, Mass, MassError, MASS_TOLERANCE};
+use crate::mass::{check_in_theta, check_sum, check_value};
+use crate::{FocalSet, Mass, MassError};
 
 /// Inline capacity of [`SparseMass`] before it spills to the heap.
 pub const SPARSE_INLINE: usize = 8;
@@ -42,8 +42,9 @@ impl SparseMass {
     }
 
     /// From `(set, mass)` pairs: repeated sets add up, zeros are dropped.
-    /// Validated like [`Mass::from_pairs`] (finite, ≥ 0, Σ = 1 ± [`MASS_TOLERANCE`]);
-    /// a set with bits outside Θ is [`MassError::InvalidFocalSet`] (naming the pair's position).
+    /// Validated like [`Mass::from_pairs`] (finite, ≥ 0,
+    /// Σ = 1 ± [`MASS_TOLERANCE`](crate::MASS_TOLERANCE)); a set with bits outside Θ
+    /// is [`MassError::InvalidFocalSet`] (naming the pair's position).
     pub fn from_pairs<I: IntoIterator<Item = (FocalSet, f32)>>(
         pairs: I,
     ) -> Result<SparseMass, MassError> {
@@ -53,13 +54,7 @@ impl SparseMass {
             check_value(a, v)?;
             dense[a.index()] += v;
         }
-        let sum: f32 = dense.iter().sum();
-        if (sum - 1.0).abs() > MASS_TOLERANCE {
-            return Err(MassError::NotNormalised {
-                sum,
-                tolerance: MASS_TOLERANCE,
-            });
-        }
+        check_sum(dense.iter().sum())?;
         Ok(SparseMass::from_dense_array(&dense))
     }
 

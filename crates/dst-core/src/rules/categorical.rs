@@ -15,16 +15,8 @@
 //! ```
 
 use super::map_priority::map_priority_target;
-use super::Rule;
+use super::{check_lengths, Rule};
 use crate::{FocalSet, MassError};
-
-fn check3(a: usize, b: usize, out: usize) -> Result<(), MassError> {
-    if a == b && b == out {
-        Ok(())
-    } else {
-        Err(MassError::LengthMismatch { a, b, out })
-    }
-}
 
 /// `out[i] = a[i] ∩ b[i]`: conjunctive combination of binary masses.
 /// Errors with [`MassError::LengthMismatch`] if lengths differ.
@@ -33,7 +25,7 @@ pub fn conjunctive_slice(
     b: &[FocalSet],
     out: &mut [FocalSet],
 ) -> Result<(), MassError> {
-    check3(a.len(), b.len(), out.len())?;
+    check_lengths(a.len(), b.len(), out.len())?;
     for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
         *o = x & y;
     }
@@ -43,7 +35,7 @@ pub fn conjunctive_slice(
 /// `acc[i] = acc[i] ∩ b[i]`: fuse one more binary grid into an accumulator.
 /// Errors with [`MassError::LengthMismatch`] if lengths differ.
 pub fn conjunctive_assign(acc: &mut [FocalSet], b: &[FocalSet]) -> Result<(), MassError> {
-    check3(acc.len(), b.len(), acc.len())?;
+    check_lengths(acc.len(), b.len(), acc.len())?;
     for (o, &y) in acc.iter_mut().zip(b) {
         *o &= y;
     }
@@ -57,7 +49,7 @@ pub fn disjunctive_slice(
     b: &[FocalSet],
     out: &mut [FocalSet],
 ) -> Result<(), MassError> {
-    check3(a.len(), b.len(), out.len())?;
+    check_lengths(a.len(), b.len(), out.len())?;
     for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
         *o = x | y;
     }
@@ -81,7 +73,7 @@ pub fn map_priority_slice(
     obs: &[FocalSet],
     out: &mut [FocalSet],
 ) -> Result<(), MassError> {
-    check3(map.len(), obs.len(), out.len())?;
+    check_lengths(map.len(), obs.len(), out.len())?;
     for ((o, &x), &y) in out.iter_mut().zip(map).zip(obs) {
         *o = map_priority_target(x, y);
     }
@@ -96,7 +88,7 @@ pub fn combine_slice<R: Rule + ?Sized>(
     b: &[FocalSet],
     out: &mut [FocalSet],
 ) -> Result<(), MassError> {
-    check3(a.len(), b.len(), out.len())?;
+    check_lengths(a.len(), b.len(), out.len())?;
     for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
         *o = rule.combine_categorical(x, y)?;
     }

@@ -5,7 +5,7 @@
 //! 16 products instead of 256 products and scatters. Results below zero by
 //! rounding noise are clamped to 0; see [`super::COMBINATION_TOLERANCE`].
 
-use super::Rule;
+use super::{check_lengths, Rule};
 use crate::{mobius, FocalSet, Mass, MassError};
 
 /// The unnormalised conjunctive rule (conflict stays on ∅).
@@ -66,13 +66,7 @@ pub fn conjunctive_portable(a: &Mass, b: &Mass) -> Mass {
 /// assert!(out.iter().all(|m| m.as_categorical() == Some(FocalSet::D)));
 /// ```
 pub fn conjunctive_slice(a: &[Mass], b: &[Mass], out: &mut [Mass]) -> Result<(), MassError> {
-    if a.len() != b.len() || a.len() != out.len() {
-        return Err(MassError::LengthMismatch {
-            a: a.len(),
-            b: b.len(),
-            out: out.len(),
-        });
-    }
+    check_lengths(a.len(), b.len(), out.len())?;
     mobius::conjunctive_slice(a, b, out);
     Ok(())
 }
@@ -80,13 +74,7 @@ pub fn conjunctive_slice(a: &[Mass], b: &[Mass], out: &mut [Mass]) -> Result<(),
 /// In-place batch conjunctive combination: `acc[i] = acc[i] ∩ b[i]`.
 /// Errors with [`MassError::LengthMismatch`] if lengths differ.
 pub fn conjunctive_assign(acc: &mut [Mass], b: &[Mass]) -> Result<(), MassError> {
-    if acc.len() != b.len() {
-        return Err(MassError::LengthMismatch {
-            a: acc.len(),
-            b: b.len(),
-            out: acc.len(),
-        });
-    }
+    check_lengths(acc.len(), b.len(), acc.len())?;
     mobius::conjunctive_assign(acc, b);
     Ok(())
 }

@@ -77,3 +77,12 @@ pub trait Rule: Send + Sync {
         Mass::vacuous()
     }
 }
+
+/// Batch kernels need equal lengths: [`MassError::LengthMismatch`] otherwise.
+pub(crate) fn check_lengths(a: usize, b: usize, out: usize) -> Result<(), MassError> {
+    if a == b && b == out {
+        Ok(())
+    } else {
+        Err(MassError::LengthMismatch { a, b, out })
+    }
+}

@@ -75,18 +75,8 @@ pub fn map_priority(a: &Mass, b: &Mass) -> Mass {
     double_sum(a, b, map_priority_target)
 }
 
-/// Dempster's rule as a double sum, normalised by the non-conflicting mass;
-/// [`MassError::TotalConflict`] if it is zero.
+/// Dempster's rule as a double sum, normalised by the non-conflicting mass
+/// ([`Mass::normalised`]); [`MassError::TotalConflict`] if it is zero.
 pub fn dempster(a: &Mass, b: &Mass) -> Result<Mass, MassError> {
-    let m = conjunctive(a, b);
-    let rest: f32 = m.as_array()[1..].iter().sum();
-    if rest <= 0.0 {
-        return Err(MassError::TotalConflict);
-    }
-    let mut out = *m.as_array();
-    out[0] = 0.0;
-    for x in &mut out[1..] {
-        *x /= rest;
-    }
-    Ok(Mass::from_array_unchecked(out))
+    conjunctive(a, b).normalised()
 }
