@@ -1,6 +1,6 @@
 //! Typed errors of the evaluation crate: bad parameters, bad input, bad files.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What went wrong while extracting objects or scoring them.
 #[derive(Debug, thiserror::Error)]
@@ -111,4 +111,12 @@ pub(crate) fn finite(value: f64, what: impl FnOnce() -> String) -> Result<f64, E
             value,
         })
     }
+}
+
+/// Reads a whole text file, naming it in the error.
+pub(crate) fn read_text(path: &Path) -> Result<String, EvalError> {
+    std::fs::read_to_string(path).map_err(|source| EvalError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }

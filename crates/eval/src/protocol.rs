@@ -44,9 +44,7 @@ impl Protocol {
         objects: &[Object],
         truth: &[TruthBox],
     ) -> Result<(), EvalError> {
-        let objects: Vec<[f64; 2]> = objects.iter().map(|o| [o.x, o.y]).collect();
-        let truth: Vec<[f64; 2]> = truth.iter().map(|b| [b.x, b.y]).collect();
-        self.add_points(acc, frame, &objects, &truth)
+        self.add_frame_ignoring(acc, frame, objects, truth, &[])
     }
 
     /// As [`Protocol::add_frame`], with "don't care" truth `ignored` (see

@@ -73,10 +73,7 @@ impl Roi {
     /// Reads `{"polygon": [[x, y], ...]}` from a JSON file.
     pub fn read(path: impl AsRef<Path>) -> Result<Roi, EvalError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| EvalError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::error::read_text(path)?;
         Roi::parse(&text).map_err(|e| match e {
             EvalError::BadRoi { reason, .. } => EvalError::BadRoi {
                 path: Some(path.to_path_buf()),

@@ -21,6 +21,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::error::read_text;
 use crate::EvalError;
 
 /// A bird's-eye ground-truth box at one frame.
@@ -75,16 +76,28 @@ impl TruthBox {
             ("length", self.length),
             ("width", self.width),
         ];
-        for (name, v) in fields {
-            if !v.is_finite() {
-                return Err(parse_err(path, line, format!("{name} is not finite ({v})")));
-            }
-        }
-        if self.length < 0.0 || self.width < 0.0 {
-            return Err(parse_err(path, line, "negative box size"));
-        }
-        Ok(())
+        check_box_fields(path, line, &fields, self.length, self.width)
     }
+}
+
+/// Checks that every named field is finite (in order), then that the box size
+/// is not negative.
+fn check_box_fields(
+    path: &Path,
+    line: usize,
+    fields: &[(&str, f64)],
+    length: f64,
+    width: f64,
+) -> Result<(), EvalError> {
+    for &(name, v) in fields {
+        if !v.is_finite() {
+            return Err(parse_err(path, line, format!("{name} is not finite ({v})")));
+        }
+    }
+    if length < 0.0 || width < 0.0 {
+        return Err(parse_err(path, line, "negative box size"));
+    }
+    Ok(())
 }
 
 fn parse_err(path: &Path, line: usize, message: impl Into<String>) -> EvalError {
@@ -102,10 +115,7 @@ const COLUMNS: [&str; 10] = [
 /// Reads boxes from a CSV file (format in the module doc).
 pub fn read_csv(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| EvalError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     parse_csv(&text, path)
 }
 
@@ -312,18 +322,7 @@ pub fn parse_static_csv(text: &str, path: &Path) -> Result<Vec<StaticTruth>, Eva
             ("present_from", o.present_from),
             ("present_to", o.present_to),
         ];
-        for (name, v) in fields {
-            if !v.is_finite() {
-                return Err(parse_err(
-                    path,
-                    rec.line,
-                    format!("{name} is not finite ({v})"),
-                ));
-            }
-        }
-        if o.length < 0.0 || o.width < 0.0 {
-            return Err(parse_err(path, rec.line, "negative box size"));
-        }
+        check_box_fields(path, rec.line, &fields, o.length, o.width)?;
         out.push(o);
     }
     Ok(out)
@@ -332,10 +331,7 @@ pub fn parse_static_csv(text: &str, path: &Path) -> Result<Vec<StaticTruth>, Eva
 /// Reads static objects from a CSV file (format in [`StaticTruth`]).
 pub fn read_static_csv(path: impl AsRef<Path>) -> Result<Vec<StaticTruth>, EvalError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| EvalError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     parse_static_csv(&text, path)
 }
 
@@ -349,10 +345,7 @@ enum JsonBoxes {
 /// Reads boxes from a JSON file (an array of boxes, or `{"boxes": [...]}`).
 pub fn read_json(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| EvalError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     parse_json(&text, path)
 }
 

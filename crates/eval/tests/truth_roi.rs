@@ -321,38 +321,18 @@ fn protocol_roi_modes_and_empty_roi() {
     assert!(matches!(e, EvalError::NonFinite { .. }), "{e}");
 
     // bare centres, e.g. static map objects against static truth as one frame
-    let mut acc = both.accumulator().unwrap();
-    both.add_points(
-        &mut acc,
-        0,
-        &[[1.0, 1.0], [50.0, 50.0]],
-        &[[1.5, 1.0], [9.0, 9.0], [60.0, 0.0]],
-    )
-    .unwrap();
-    assert_eq!(
-        acc.counts(),
-        cogrid_eval::Counts {
-            tp: 1,
-            fp: 0,
-            fn_: 1
-        }
-    );
-    let mut acc = only.accumulator().unwrap();
-    only.add_points(
-        &mut acc,
-        0,
-        &[[1.0, 1.0], [50.0, 50.0]],
-        &[[1.5, 1.0], [9.0, 9.0], [60.0, 0.0]],
-    )
-    .unwrap();
-    assert_eq!(
-        acc.counts(),
-        cogrid_eval::Counts {
-            tp: 1,
-            fp: 0,
-            fn_: 2
-        }
-    );
+    // ROI on both sides drops truth (60, 0): (9, 9) is the one miss; objects only: two
+    for (p, fn_) in [(&both, 1), (&only, 2)] {
+        let mut acc = p.accumulator().unwrap();
+        p.add_points(
+            &mut acc,
+            0,
+            &[[1.0, 1.0], [50.0, 50.0]],
+            &[[1.5, 1.0], [9.0, 9.0], [60.0, 0.0]],
+        )
+        .unwrap();
+        assert_eq!(acc.counts(), cogrid_eval::Counts { tp: 1, fp: 0, fn_ });
+    }
 }
 
 proptest! {
