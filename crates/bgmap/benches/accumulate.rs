@@ -5,15 +5,11 @@
 
 use cogrid_bgmap::{MapParams, RunAccumulator};
 use cogrid_dst_core::{FocalSet, Mass};
-use cogrid_grid::{CategoricalGrid, GridGeometry, MassGrid, Raster};
+use cogrid_grid::{CategoricalGrid, GridGeometry, MassGrid};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
-fn lcg(seed: &mut u64) -> u64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    *seed >> 33
-}
+mod support;
+use support::{pools, random_raster};
 
 fn observation(g: GridGeometry) -> CategoricalGrid {
     let sets = [
@@ -25,29 +21,7 @@ fn observation(g: GridGeometry) -> CategoricalGrid {
         FocalSet::I,
         FocalSet::D,
     ];
-    let mut s = 3u64;
-    Raster::from_vec(
-        g,
-        (0..g.len())
-            .map(|_| sets[lcg(&mut s) as usize % sets.len()])
-            .collect(),
-    )
-    .unwrap()
-}
-
-fn pools() -> Vec<(usize, rayon::ThreadPool)> {
-    [1, 2]
-        .into_iter()
-        .map(|n| {
-            (
-                n,
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .unwrap(),
-            )
-        })
-        .collect()
+    random_raster(g, &sets, &mut 3)
 }
 
 fn accumulate(c: &mut Criterion) {

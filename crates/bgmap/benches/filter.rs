@@ -3,15 +3,11 @@
 
 use cogrid_bgmap::{FilterCombination, FilterParams, ForwardFilter};
 use cogrid_dst_core::FocalSet;
-use cogrid_grid::{CategoricalGrid, GridGeometry, Raster};
+use cogrid_grid::{CategoricalGrid, GridGeometry};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
-fn lcg(seed: &mut u64) -> u64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    *seed >> 33
-}
+mod support;
+use support::{pools, random_raster};
 
 fn forward(c: &mut Criterion) {
     let g = GridGeometry::new(0.0, 0.0, 0.2, 500, 500).unwrap();
@@ -23,17 +19,7 @@ fn forward(c: &mut Criterion) {
         FocalSet::I,
     ];
     let mut s = 5u64;
-    let frames: Vec<CategoricalGrid> = (0..4)
-        .map(|_| {
-            Raster::from_vec(
-                g,
-                (0..g.len())
-                    .map(|_| sets[lcg(&mut s) as usize % sets.len()])
-                    .collect(),
-            )
-            .unwrap()
-        })
-        .collect();
+    let frames: Vec<CategoricalGrid> = (0..4).map(|_| random_raster(g, &sets, &mut s)).collect();
     let mut group = c.benchmark_group("filter_forward_step_250k");
     group.throughput(Throughput::Elements(g.len() as u64));
     group.sample_size(20);
@@ -44,11 +30,7 @@ fn forward(c: &mut Criterion) {
         ),
         ("conjunctive", FilterCombination::Conjunctive),
     ] {
-        for n in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .unwrap();
+        for (n, pool) in pools() {
             let p = FilterParams {
                 combination: comb,
                 ..FilterParams::default()

@@ -22,15 +22,11 @@ use cogrid_dst_core::{decision, FocalSet, MapSet, Mass};
 use cogrid_grid::{CategoricalGrid, GridGeometry, MapGrid, MassGrid, Raster};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
+mod support;
+use support::lcg;
+
 const N: usize = 450;
 const RES: f64 = 0.2;
-
-fn lcg(seed: &mut u64) -> u64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    *seed >> 33
-}
 
 fn window() -> GridGeometry {
     GridGeometry::new(0.0, 0.0, RES, N, N).unwrap()

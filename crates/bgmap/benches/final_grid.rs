@@ -4,15 +4,11 @@
 
 use cogrid_bgmap::MapFusion;
 use cogrid_dst_core::{FocalSet, MapSet, Mass};
-use cogrid_grid::{CategoricalGrid, GridGeometry, MapGrid, MassGrid, Raster};
+use cogrid_grid::{CategoricalGrid, GridGeometry, MapGrid, MassGrid};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
-fn lcg(seed: &mut u64) -> u64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    *seed >> 33
-}
+mod support;
+use support::{lcg, pools, random_raster};
 
 fn scene(n: usize) -> (MapGrid, CategoricalGrid) {
     let g = GridGeometry::new(-200.0, -200.0, 400.0 / n as f64, n, n).unwrap();
@@ -26,36 +22,9 @@ fn scene(n: usize) -> (MapGrid, CategoricalGrid) {
         FocalSet::I,
         FocalSet::D,
     ];
-    let map = Raster::from_vec(
-        g,
-        (0..g.len())
-            .map(|_| map_sets[lcg(&mut s) as usize % map_sets.len()])
-            .collect(),
-    )
-    .unwrap();
-    let obs = Raster::from_vec(
-        g,
-        (0..g.len())
-            .map(|_| obs_sets[lcg(&mut s) as usize % obs_sets.len()])
-            .collect(),
-    )
-    .unwrap();
+    let map = random_raster(g, &map_sets, &mut s);
+    let obs = random_raster(g, &obs_sets, &mut s);
     (map, obs)
-}
-
-fn pools() -> Vec<(usize, rayon::ThreadPool)> {
-    [1, 2]
-        .into_iter()
-        .map(|n| {
-            (
-                n,
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .unwrap(),
-            )
-        })
-        .collect()
 }
 
 fn categorical(c: &mut Criterion) {

@@ -40,6 +40,8 @@
 //! under `ObservationPriority` just sums the previous mass onto itself;
 //! other sets age then fold); other dense masses the rule.
 
+use std::convert::Infallible;
+
 use cogrid_dst_core::discount::DiscountRates;
 use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
 use cogrid_dst_core::{FocalSet, Mass};
@@ -355,27 +357,17 @@ pub(crate) fn map_cells(
     dst: &mut [Mass],
     mut f: impl FnMut(usize, &Mass) -> Mass,
 ) {
-    match src {
-        Some(s) => {
-            for (i, (o, m)) in dst.iter_mut().zip(s).enumerate() {
-                *o = f(i, m);
-            }
-        }
-        None => {
-            for (i, o) in dst.iter_mut().enumerate() {
-                let m = *o;
-                *o = f(i, &m);
-            }
-        }
-    }
+    // `Infallible`: the `?` of the shared loop compiles away.
+    let Ok(()) = try_map_cells::<Infallible>(src, dst, |i, m| Ok(f(i, m)));
 }
 
 /// [`map_cells`] with a fallible `f` (stops at the first error).
-fn try_map_cells(
+#[inline(always)]
+fn try_map_cells<E>(
     src: Option<&[Mass]>,
     dst: &mut [Mass],
-    mut f: impl FnMut(usize, &Mass) -> Result<Mass, BgmapError>,
-) -> Result<(), BgmapError> {
+    mut f: impl FnMut(usize, &Mass) -> Result<Mass, E>,
+) -> Result<(), E> {
     match src {
         Some(s) => {
             for (i, (o, m)) in dst.iter_mut().zip(s).enumerate() {

@@ -78,11 +78,7 @@ impl MapFusion {
 
     /// The final grid of a categorical observation (fast path).
     pub fn fuse_categorical(&self, obs: &CategoricalGrid) -> Result<CategoricalGrid, BgmapError> {
-        let mut out = Raster::from_vec(
-            *self.geometry(),
-            vec![FocalSet::EMPTY; self.refined.cells().len()],
-        )
-        .expect("map-sized");
+        let mut out = Raster::filled(*self.geometry(), FocalSet::EMPTY);
         self.fuse_categorical_into(obs, &mut out)?;
         Ok(out)
     }
@@ -119,11 +115,7 @@ impl MapFusion {
     /// The final grid of any observation, dense: the map-priority rule per
     /// cell on the map's categorical mass and the observation's mass.
     pub fn fuse_mass<O: Observation + ?Sized>(&self, obs: &O) -> Result<MassGrid, BgmapError> {
-        let mut out = Raster::from_vec(
-            *self.geometry(),
-            vec![Mass::vacuous(); self.refined.cells().len()],
-        )
-        .expect("map-sized");
+        let mut out = Raster::filled(*self.geometry(), Mass::vacuous());
         self.fuse_mass_into(obs, &mut out)?;
         Ok(out)
     }
