@@ -33,9 +33,8 @@ pub trait Fusable: Copy + Send + Sync + 'static {
     type Plan: Sync;
     /// Precomputes the plan of `rule`.
     fn plan<R: Rule + ?Sized>(rule: &R) -> Self::Plan;
-    /// `rule(a, b)` on one cell.
-    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError>;
-    /// `rule(a, b)` on one cell, through the plan (same result as [`Fusable::fuse`]).
+    /// `rule(a, b)` on one cell, through the plan (same result as the rule
+    /// called directly).
     fn fuse_planned<R: Rule + ?Sized>(
         plan: &Self::Plan,
         rule: &R,
@@ -72,6 +71,12 @@ pub trait Fusable: Copy + Send + Sync + 'static {
 /// Marks a table entry whose pair the rule rejects.
 const REJECTED: u8 = 0xFF;
 
+/// Index of the pair `(x, y)` (low four bits of each) in a categorical plan.
+#[inline(always)]
+fn table_index(x: u8, y: u8) -> usize {
+    usize::from(x & 15) << 4 | usize::from(y & 15)
+}
+
 impl Fusable for FocalSet {
     const VACUOUS: Self = FocalSet::THETA;
     type Plan = [u8; 256];
@@ -80,15 +85,11 @@ impl Fusable for FocalSet {
         for a in FocalSet::subsets() {
             for b in FocalSet::subsets() {
                 if let Ok(z) = rule.combine_categorical(a, b) {
-                    t[a.index() << 4 | b.index()] = z.bits();
+                    t[table_index(a.bits(), b.bits())] = z.bits();
                 }
             }
         }
         t
-    }
-    #[inline(always)]
-    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError> {
-        rule.combine_categorical(*a, *b)
     }
     #[inline(always)]
     fn fuse_planned<R: Rule + ?Sized>(
@@ -98,7 +99,7 @@ impl Fusable for FocalSet {
         b: &Self,
     ) -> Result<Self, MassError> {
         let (x, y) = (a.bits(), b.bits());
-        let v = plan[usize::from(x & 15) << 4 | usize::from(y & 15)];
+        let v = plan[table_index(x, y)];
         if v == REJECTED || (x | y) > 15 {
             // Let the rule say why (or handle bits outside Θ itself).
             return rule.combine_categorical(*a, *b);
@@ -117,7 +118,7 @@ impl Fusable for FocalSet {
         let mut bad = 0u8;
         for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
             let (x, y) = (x.bits(), y.bits());
-            let v = plan[usize::from(x & 15) << 4 | usize::from(y & 15)];
+            let v = plan[table_index(x, y)];
             bad |= v | ((x | y) & 0xF0);
             *o = FocalSet::from_bits_retain(v);
         }
@@ -135,10 +136,9 @@ impl Fusable for FocalSet {
         acc: &mut [Self],
         b: &[Self],
     ) -> Result<(), MassError> {
-        let idx = |x: u8, y: u8| usize::from(x & 15) << 4 | usize::from(y & 15);
         let bad = acc.iter().zip(b).fold(0u8, |bad, (x, y)| {
             let (x, y) = (x.bits(), y.bits());
-            bad | plan[idx(x, y)] | ((x | y) & 0xF0)
+            bad | plan[table_index(x, y)] | ((x | y) & 0xF0)
         });
         if bad & 0xF0 != 0 {
             for (x, y) in acc.iter_mut().zip(b) {
@@ -147,7 +147,7 @@ impl Fusable for FocalSet {
             return Ok(());
         }
         for (x, y) in acc.iter_mut().zip(b) {
-            *x = FocalSet::from_bits_retain(plan[idx(x.bits(), y.bits())]);
+            *x = FocalSet::from_bits_retain(plan[table_index(x.bits(), y.bits())]);
         }
         Ok(())
     }
@@ -158,10 +158,6 @@ impl Fusable for Mass {
     type Plan = ();
     fn plan<R: Rule + ?Sized>(_: &R) {}
     #[inline(always)]
-    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError> {
-        rule.combine(a, b)
-    }
-    #[inline(always)]
     fn fuse_planned<R: Rule + ?Sized>(
         _: &(),
         rule: &R,
@@ -170,6 +166,74 @@ impl Fusable for Mass {
     ) -> Result<Self, MassError> {
         rule.combine(a, b)
     }
+}
+
+/// Runs `job(state, (i, row))` on every `width`-cell row of `rows`: on the
+/// calling thread when `work` (cells to process) is below
+/// [`PARALLEL_MIN_CELLS`], else with rayon, each task taking at least
+/// `PARALLEL_MIN_CELLS / 4` cells of `row_work` cells a row. `init` makes the
+/// scratch state (once, or once per rayon task). Stops at the first error.
+fn for_each_row<T, S, E, I, J>(
+    rows: &mut [T],
+    width: usize,
+    work: usize,
+    row_work: usize,
+    init: I,
+    job: J,
+) -> Result<(), E>
+where
+    T: Send,
+    E: Send,
+    I: Fn() -> S + Sync + Send,
+    J: Fn(&mut S, (usize, &mut [T])) -> Result<(), E> + Sync + Send,
+{
+    if work < PARALLEL_MIN_CELLS {
+        let mut state = init();
+        rows.chunks_mut(width)
+            .enumerate()
+            .try_for_each(|r| job(&mut state, r))
+    } else {
+        rows.par_chunks_mut(width)
+            .enumerate()
+            .with_min_len((PARALLEL_MIN_CELLS / 4 / row_work).max(1))
+            .try_for_each_init(init, job)
+    }
+}
+
+/// Runs `job(state, row_of_a, row_of_b)` on every row of the overlap of `a`
+/// and `b` (the two slices are the overlap's stretch of that row in each
+/// grid), through [`for_each_row`], and returns the overlap.
+fn zip_overlap_rows<A, B, S, E, I, J>(
+    a: &mut Raster<A>,
+    b: &Raster<B>,
+    init: I,
+    job: J,
+) -> Result<Overlap, GridError>
+where
+    A: Send,
+    B: Sync,
+    E: Send + Into<GridError>,
+    I: Fn() -> S + Sync + Send,
+    J: Fn(&mut S, &mut [A], &[B]) -> Result<(), E> + Sync + Send,
+{
+    let ov = a.geometry().overlap(b.geometry())?;
+    if ov.is_empty() {
+        return Ok(ov);
+    }
+    let (wa, wb) = (ov.in_a, ov.in_b);
+    let (aw, bw) = (a.width(), b.width());
+    let bcells = b.cells();
+    let rows = &mut a.cells_mut()[wa.row * aw..(wa.row + wa.height) * aw];
+    for_each_row(rows, aw, wa.len(), wa.width, init, |s, (i, arow)| {
+        let bs = (wb.row + i) * bw + wb.col;
+        job(
+            s,
+            &mut arow[wa.col..wa.col + wa.width],
+            &bcells[bs..bs + wb.width],
+        )
+    })
+    .map_err(Into::into)?;
+    Ok(ov)
 }
 
 /// Runs `f(cell_of_a, cell_of_b)` on every cell of the overlap of `a` and `b`
@@ -187,33 +251,17 @@ where
     E: Send + Into<GridError>,
     F: Fn(&mut A, &B) -> Result<(), E> + Sync,
 {
-    let ov = a.geometry().overlap(b.geometry())?;
-    if ov.is_empty() {
-        return Ok(ov);
-    }
-    let (wa, wb) = (ov.in_a, ov.in_b);
-    let (aw, bw) = (a.width(), b.width());
-    let bcells = b.cells();
-    let row_job = |(i, arow): (usize, &mut [A])| -> Result<(), E> {
-        let bs = (wb.row + i) * bw + wb.col;
-        let brow = &bcells[bs..bs + wb.width];
-        for (x, y) in arow[wa.col..wa.col + wa.width].iter_mut().zip(brow) {
-            f(x, y)?;
-        }
-        Ok(())
-    };
-    let rows = &mut a.cells_mut()[wa.row * aw..(wa.row + wa.height) * aw];
-    let res = if ov.in_a.len() < PARALLEL_MIN_CELLS {
-        rows.chunks_mut(aw).enumerate().try_for_each(row_job)
-    } else {
-        let min_rows = (PARALLEL_MIN_CELLS / 4 / wa.width).max(1);
-        rows.par_chunks_mut(aw)
-            .enumerate()
-            .with_min_len(min_rows)
-            .try_for_each(row_job)
-    };
-    res.map_err(Into::into)?;
-    Ok(ov)
+    zip_overlap_rows(
+        a,
+        b,
+        || (),
+        |_, arow, brow| -> Result<(), E> {
+            for (x, y) in arow.iter_mut().zip(brow) {
+                f(x, y)?;
+            }
+            Ok(())
+        },
+    )
 }
 
 /// Infallible [`try_zip_overlap`]: `f(cell_of_a, cell_of_b)` over the overlap.
@@ -258,20 +306,10 @@ pub fn combine_in_place<T: Fusable, R: Rule + ?Sized + 'static>(
     b: &Raster<T>,
     rule: &R,
 ) -> Result<(), GridError> {
-    let ov = a.geometry().overlap(b.geometry())?;
-    if ov.is_empty() {
-        return Ok(());
-    }
-    let (wa, wb) = (ov.in_a, ov.in_b);
-    let (aw, bw) = (a.width(), b.width());
-    let bcells = b.cells();
     let assign = kernels::assign_row::<T, R>();
     let into = kernels::into_row::<T, R>();
     let plan = T::plan(rule);
-    let row_job = |buf: &mut Vec<T>, (i, arow): (usize, &mut [T])| -> Result<(), MassError> {
-        let bs = (wb.row + i) * bw + wb.col;
-        let brow = &bcells[bs..bs + wb.width];
-        let seg = &mut arow[wa.col..wa.col + wa.width];
+    zip_overlap_rows(a, b, Vec::new, |buf, seg, brow| -> Result<(), MassError> {
         if let Some(k) = assign {
             k(seg, brow)
         } else if let Some(k) = into {
@@ -281,19 +319,7 @@ pub fn combine_in_place<T: Fusable, R: Rule + ?Sized + 'static>(
         } else {
             T::fuse_row_assign(&plan, rule, seg, brow)
         }
-    };
-    let rows = &mut a.cells_mut()[wa.row * aw..(wa.row + wa.height) * aw];
-    if wa.len() < PARALLEL_MIN_CELLS {
-        let mut buf = Vec::new();
-        rows.chunks_mut(aw)
-            .enumerate()
-            .try_for_each(|r| row_job(&mut buf, r))?;
-    } else {
-        rows.par_chunks_mut(aw)
-            .enumerate()
-            .with_min_len((PARALLEL_MIN_CELLS / 4 / wa.width).max(1))
-            .try_for_each_init(Vec::new, row_job)?;
-    }
+    })?;
     Ok(())
 }
 
@@ -350,20 +376,15 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
     if aw == 0 {
         return Ok(());
     }
-    let res = if acells.len() < PARALLEL_MIN_CELLS {
-        out.cells_mut()
-            .chunks_mut(aw)
-            .enumerate()
-            .try_for_each(row_job)
-    } else {
-        let min_rows = (PARALLEL_MIN_CELLS / 4 / aw).max(1);
-        out.cells_mut()
-            .par_chunks_mut(aw)
-            .enumerate()
-            .with_min_len(min_rows)
-            .try_for_each(row_job)
-    };
-    res.map_err(GridError::from)
+    for_each_row(
+        out.cells_mut(),
+        aw,
+        acells.len(),
+        aw,
+        || (),
+        |_, r| row_job(r),
+    )
+    .map_err(GridError::from)
 }
 
 /// Folds many grids onto `target`: each target cell is the left fold

@@ -51,21 +51,8 @@ pub fn refine_map(grid: &MapGrid) -> CategoricalGrid {
 
 /// The map set whose refinement is `set`, if any.
 pub fn coarsen_set(set: FocalSet) -> Option<MapSet> {
-    let has_f = set.contains(FocalSet::F);
-    if has_f != set.contains(FocalSet::D) {
-        return None;
-    }
-    let mut m = MapSet::empty();
-    if has_f {
-        m |= MapSet::P;
-    }
-    if set.contains(FocalSet::I) {
-        m |= MapSet::I;
-    }
-    if set.contains(FocalSet::S) {
-        m |= MapSet::S;
-    }
-    Some(m)
+    // With F and D both in or both out, the outer reduction is exact.
+    (set.contains(FocalSet::F) == set.contains(FocalSet::D)).then(|| MapSet::coarsen_outer(set))
 }
 
 /// A categorical grid on Θ back to Θ_M; errors on the first (row-major) cell

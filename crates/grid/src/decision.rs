@@ -18,9 +18,6 @@ use crate::{CategoricalGrid, MassGrid, Raster};
 /// Two atoms' pignistic masses closer than this tie in [`decide`].
 pub const DECISION_TIE: f32 = 1e-6;
 
-/// The four atoms F, I, S, D in bit order.
-const ATOMS: [FocalSet; 4] = [FocalSet::F, FocalSet::I, FocalSet::S, FocalSet::D];
-
 /// Unnormalised pignistic masses `b(x) = Σ_{A ∋ x} m(A)/|A|` of F, I, S, D
 /// (divide by `1 − m(∅)` for the pignistic probability BetP).
 pub fn pignistic_atoms(m: &Mass) -> [f32; 4] {
@@ -59,7 +56,7 @@ pub fn decide(m: &Mass) -> FocalSet {
     if m.conflict() > best {
         return FocalSet::EMPTY;
     }
-    ATOMS
+    FocalSet::ATOMS
         .iter()
         .zip(b)
         .filter(|(_, v)| best - v <= DECISION_TIE)

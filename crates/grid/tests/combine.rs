@@ -1,7 +1,9 @@
 //! Fusion of grids equals the rule applied cell by cell.
 
 use cogrid_dst_core::rules::reference as textbook;
-use cogrid_dst_core::rules::{Conjunctive, Disjunctive, DuboisPrade, MapPriority, Rule, Yager};
+use cogrid_dst_core::rules::{
+    Conjunctive, Dempster, Disjunctive, DuboisPrade, MapPriority, Rule, Yager,
+};
 use cogrid_dst_core::{FocalSet, Mass, MassError};
 use cogrid_grid::combine::{combine, combine_in_place, combine_into, fold, PARALLEL_MIN_CELLS};
 use cogrid_grid::{CategoricalGrid, GridError, GridGeometry, Lattice, MassGrid, Raster};
@@ -62,6 +64,27 @@ fn close(a: &Mass, b: &Mass) -> bool {
         .all(|(x, y)| (x - y).abs() <= 1e-5)
 }
 
+/// Every cell of `a` is [`close`] to the same cell of `b`.
+fn all_close(a: &MassGrid, b: &MassGrid) -> bool {
+    a.cells().iter().zip(b.cells()).all(|(x, y)| close(x, y))
+}
+
+/// Reference fold at world point `(x, y)`: the left fold of the cells of the
+/// grids covering it, in order; Θ if none does.
+fn fold_at<R: Rule + ?Sized>(gs: &[CategoricalGrid], rule: &R, x: f64, y: f64) -> FocalSet {
+    let mut want: Option<FocalSet> = None;
+    for g in gs {
+        if let Some(c) = g.geometry().cell_of(x, y) {
+            let v = g[c];
+            want = Some(match want {
+                None => v,
+                Some(w) => rule.combine_categorical(w, v).unwrap(),
+            });
+        }
+    }
+    want.unwrap_or(FocalSet::THETA)
+}
+
 fn check_categorical<R: Rule + ?Sized + 'static>(
     rule: &R,
     a: &CategoricalGrid,
@@ -89,25 +112,13 @@ fn check_dense<R: Rule + ?Sized + 'static>(
     let want = reference(a, b, textbook);
     let got = combine(a, b, rule).unwrap();
     prop_assert_eq!(got.geometry(), want.geometry());
-    prop_assert!(got
-        .cells()
-        .iter()
-        .zip(want.cells())
-        .all(|(x, y)| close(x, y)));
+    prop_assert!(all_close(&got, &want));
     let mut inplace = a.clone();
     combine_in_place(&mut inplace, b, rule).unwrap();
-    prop_assert!(inplace
-        .cells()
-        .iter()
-        .zip(want.cells())
-        .all(|(x, y)| close(x, y)));
+    prop_assert!(all_close(&inplace, &want));
     let mut out = a.clone();
     combine_into(&mut out, a, b, rule).unwrap();
-    prop_assert!(out
-        .cells()
-        .iter()
-        .zip(want.cells())
-        .all(|(x, y)| close(x, y)));
+    prop_assert!(all_close(&out, &want));
     Ok(())
 }
 
@@ -148,14 +159,7 @@ proptest! {
             for row in 0..target.height {
                 for col in 0..target.width {
                     let (x, y) = target.cell_center(col, row);
-                    let mut want: Option<FocalSet> = None;
-                    for g in &gs {
-                        if let Some(c) = g.geometry().cell_of(x, y) {
-                            let v = g[c];
-                            want = Some(match want { None => v, Some(w) => rule.combine_categorical(w, v).unwrap() });
-                        }
-                    }
-                    prop_assert_eq!(got[(col, row)], want.unwrap_or(FocalSet::THETA));
+                    prop_assert_eq!(got[(col, row)], fold_at(&gs, rule, x, y));
                 }
             }
         }
@@ -192,41 +196,27 @@ fn large_grids_take_the_parallel_path_and_agree() {
     assert_eq!(cogrid_grid::convert::to_categorical(&got).unwrap(), want);
 }
 
-/// A rule that fails on one pair, to check errors propagate.
-struct FailsOnConflict;
-impl Rule for FailsOnConflict {
-    fn combine(&self, a: &Mass, b: &Mass) -> Result<Mass, MassError> {
-        Conjunctive.combine(a, b)
-    }
-    fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError> {
-        let z = a & b;
-        if z.is_empty() {
-            Err(MassError::TotalConflict)
-        } else {
-            Ok(z)
-        }
-    }
-}
-
 #[test]
 fn rule_errors_and_lattice_mismatch_are_reported() {
+    // Dempster's rule fails on disjoint sets (total conflict) and has no row
+    // kernel, so the error comes through the table's checked per-cell path.
     let g = lat().geometry(0, 0, 300, 300);
     let a = CategoricalGrid::filled(g, FocalSet::F);
     let mut b = CategoricalGrid::filled(g, FocalSet::P);
-    assert!(combine(&a, &b, &FailsOnConflict).is_ok());
+    assert!(combine(&a, &b, &Dempster).is_ok());
     b[(299, 150)] = FocalSet::I;
     assert!(matches!(
-        combine(&a, &b, &FailsOnConflict),
+        combine(&a, &b, &Dempster),
         Err(GridError::Mass(MassError::TotalConflict))
     ));
     let mut acc = a.clone();
     assert!(matches!(
-        combine_in_place(&mut acc, &b, &FailsOnConflict),
+        combine_in_place(&mut acc, &b, &Dempster),
         Err(GridError::Mass(MassError::TotalConflict))
     ));
     let target = *a.geometry();
-    assert!(fold(target, [&a, &b], &FailsOnConflict).is_err());
-    assert!(fold(target, [&a, &a], &FailsOnConflict).is_ok());
+    assert!(fold(target, [&a, &b], &Dempster).is_err());
+    assert!(fold(target, [&a, &a], &Dempster).is_ok());
     let off = CategoricalGrid::filled(GridGeometry::new(0.1, 0.0, 0.5, 3, 3).unwrap(), FocalSet::F);
     assert!(matches!(
         combine(&a, &off, &Conjunctive),
@@ -277,16 +267,7 @@ fn large_fold_takes_the_parallel_path_and_agrees() {
     for row in (0..target.height).step_by(7) {
         for col in (0..target.width).step_by(5) {
             let (x, y) = target.cell_center(col, row);
-            let mut want: Option<FocalSet> = None;
-            for g in &gs {
-                if let Some(c) = g.geometry().cell_of(x, y) {
-                    want = Some(match want {
-                        None => g[c],
-                        Some(w) => MapPriority.combine_categorical(w, g[c]).unwrap(),
-                    });
-                }
-            }
-            assert_eq!(got[(col, row)], want.unwrap_or(FocalSet::THETA));
+            assert_eq!(got[(col, row)], fold_at(&gs, &MapPriority, x, y));
         }
     }
 }

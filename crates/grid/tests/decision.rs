@@ -109,3 +109,17 @@ fn counts_and_conversions() {
         Err(GridError::NotMapSet { col: 0, row: 0, .. })
     ));
 }
+
+#[test]
+fn coarsen_set_inverts_refine_exactly() {
+    use cogrid_grid::convert::coarsen_set;
+    for m in MapSet::subsets() {
+        assert_eq!(coarsen_set(m.refine()), Some(m), "{m:?}");
+    }
+    for s in FocalSet::subsets() {
+        match coarsen_set(s) {
+            Some(m) => assert_eq!(m.refine(), s),
+            None => assert_ne!(s.contains(FocalSet::F), s.contains(FocalSet::D), "{s}"),
+        }
+    }
+}

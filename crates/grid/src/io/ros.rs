@@ -73,13 +73,13 @@ pub fn save_ros_map(
         RosImage::Pgm => "pgm",
         RosImage::Png => "png",
     });
-    super::atomic::write_atomic(&image_path, |out| match format {
+    super::atomic::write_atomic(&image_path, move |out| match format {
         RosImage::Pgm => {
             write!(out, "P5\n{w} {h}\n255\n")?;
             out.write_all(&grey)
         }
         RosImage::Png => {
-            let img = image::GrayImage::from_raw(w as u32, h as u32, grey.clone())
+            let img = image::GrayImage::from_raw(w as u32, h as u32, grey)
                 .ok_or_else(|| std::io::Error::other("image size"))?;
             img.write_to(out, image::ImageFormat::Png)
                 .map_err(std::io::Error::other)
