@@ -241,21 +241,11 @@ pub(crate) fn combine_vacuous(c: FilterCombination, prev: Mass) -> Mass {
     }
 }
 
-/// One filter step in place on `state`: discount every cell, combine the
-/// cells under `obs`'s window with it and the others with the vacuous mass.
-pub(crate) fn step_in_place<O: Observation + ?Sized>(
-    state: &mut MassGrid,
-    obs: &O,
-    p: &FilterParams,
-) -> Result<(), BgmapError> {
-    let tables = StepTables::new(p.ager()?, p.combination);
-    step_with(&tables, p.combination, None, state, obs)
-}
-
 /// One filter step from `prev` into `out` (from `out` itself, in place, when
-/// `prev` is `None`; otherwise `prev` has `out`'s geometry). Binary
-/// observations and cells outside the window take the precomputed step
-/// matrices of [`StepTables`]; dense observations the rule per cell.
+/// `prev` is `None`; otherwise `prev` has `out`'s geometry): every cell is
+/// discounted, then combined with `obs` under its window and with the vacuous
+/// mass elsewhere. Binary observations and cells outside the window take the
+/// per-set steps of [`StepTables`]; dense observations the rule per cell.
 pub(crate) fn step_with<O: Observation + ?Sized>(
     tables: &StepTables,
     comb: FilterCombination,

@@ -38,7 +38,7 @@ use cogrid_grid::{GridGeometry, MassGrid, Raster};
 use rayon::prelude::*;
 
 use crate::extent::Placement;
-use crate::filter::{step_in_place, step_row, step_with, RowScratch};
+use crate::filter::{step_row, step_with, RowScratch};
 use crate::kernels::map_priority_dense;
 use crate::step_tables::StepTables;
 use crate::{BgmapError, FilterCombination, FilterMode, FilterParams, Observation};
@@ -89,8 +89,15 @@ where
             Ok(())
         }
         FilterMode::Forward => {
+            let tables = StepTables::new(params.ager()?, params.combination);
             for t in 0..frames {
-                step_in_place(&mut state, &observation(t)?, params)?;
+                step_with(
+                    &tables,
+                    params.combination,
+                    None,
+                    &mut state,
+                    &observation(t)?,
+                )?;
                 emit(t, &state)?;
             }
             Ok(())
