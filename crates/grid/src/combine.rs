@@ -168,6 +168,55 @@ impl Fusable for Mass {
     }
 }
 
+/// A rule ready to fuse rows of `T`: dst-core's row kernels where it has them
+/// for this (cell type, rule) pair, else the rule's precomputed plan.
+struct RowFusion<'r, T: Fusable, R: ?Sized> {
+    rule: &'r R,
+    plan: T::Plan,
+    assign_kernel: Option<kernels::AssignRow<T>>,
+    into_kernel: Option<kernels::IntoRow<T>>,
+}
+
+impl<'r, T: Fusable, R: Rule + ?Sized + 'static> RowFusion<'r, T, R> {
+    fn new(rule: &'r R) -> Self {
+        RowFusion {
+            rule,
+            plan: T::plan(rule),
+            assign_kernel: kernels::assign_row::<T, R>(),
+            into_kernel: kernels::into_row::<T, R>(),
+        }
+    }
+
+    /// `acc[i] = rule(acc[i], b[i])`; `buf` is scratch for an out-of-place kernel.
+    #[inline(always)]
+    fn row_assign(&self, buf: &mut Vec<T>, acc: &mut [T], b: &[T]) -> Result<(), MassError> {
+        if let Some(k) = self.assign_kernel {
+            k(acc, b)
+        } else if let Some(k) = self.into_kernel {
+            buf.clear();
+            buf.extend_from_slice(acc);
+            k(buf, b, acc)
+        } else {
+            T::fuse_row_assign(&self.plan, self.rule, acc, b)
+        }
+    }
+
+    /// `out[i] = rule(a[i], b[i])`.
+    #[inline(always)]
+    fn row_into(&self, a: &[T], b: &[T], out: &mut [T]) -> Result<(), MassError> {
+        match self.into_kernel {
+            Some(k) => k(a, b, out),
+            None => T::fuse_row_into(&self.plan, self.rule, a, b, out),
+        }
+    }
+
+    /// `rule(a, b)` on one cell.
+    #[inline(always)]
+    fn cell(&self, a: &T, b: &T) -> Result<T, MassError> {
+        T::fuse_planned(&self.plan, self.rule, a, b)
+    }
+}
+
 /// Runs `job(state, (i, row))` on every `width`-cell row of `rows`: on the
 /// calling thread when `work` (cells to process) is below
 /// [`PARALLEL_MIN_CELLS`], else with rayon, each task taking at least
@@ -306,19 +355,9 @@ pub fn combine_in_place<T: Fusable, R: Rule + ?Sized + 'static>(
     b: &Raster<T>,
     rule: &R,
 ) -> Result<(), GridError> {
-    let assign = kernels::assign_row::<T, R>();
-    let into = kernels::into_row::<T, R>();
-    let plan = T::plan(rule);
-    zip_overlap_rows(a, b, Vec::new, |buf, seg, brow| -> Result<(), MassError> {
-        if let Some(k) = assign {
-            k(seg, brow)
-        } else if let Some(k) = into {
-            buf.clear();
-            buf.extend_from_slice(seg);
-            k(buf, brow, seg)
-        } else {
-            T::fuse_row_assign(&plan, rule, seg, brow)
-        }
+    let fusion = RowFusion::new(rule);
+    zip_overlap_rows(a, b, Vec::new, |buf, seg, brow| {
+        fusion.row_assign(buf, seg, brow)
     })?;
     Ok(())
 }
@@ -355,8 +394,7 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
     let (wa, wb) = (ov.in_a, ov.in_b);
     let (aw, bw) = (a.width(), b.width());
     let (acells, bcells) = (a.cells(), b.cells());
-    let into = kernels::into_row::<T, R>();
-    let plan = T::plan(rule);
+    let fusion = RowFusion::new(rule);
     let row_job = |(r, orow): (usize, &mut [T])| -> Result<(), MassError> {
         let arow = &acells[r * aw..(r + 1) * aw];
         if ov.is_empty() || r < wa.row || r >= wa.row + wa.height {
@@ -368,10 +406,7 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
         let (c0, c1) = (wa.col, wa.col + wa.width);
         orow[..c0].copy_from_slice(&arow[..c0]);
         orow[c1..].copy_from_slice(&arow[c1..]);
-        if let Some(k) = into {
-            return k(&arow[c0..c1], brow, &mut orow[c0..c1]);
-        }
-        T::fuse_row_into(&plan, rule, &arow[c0..c1], brow, &mut orow[c0..c1])
+        fusion.row_into(&arow[c0..c1], brow, &mut orow[c0..c1])
     };
     if aw == 0 {
         return Ok(());
@@ -408,9 +443,7 @@ where
     R: Rule + ?Sized + 'static,
     I: IntoIterator<Item = &'a Raster<T>>,
 {
-    let assign = kernels::assign_row::<T, R>();
-    let into = kernels::into_row::<T, R>();
-    let plan = T::plan(rule);
+    let fusion = RowFusion::new(rule);
     let mut acc: Raster<T> = Raster::filled(target, T::VACUOUS);
     // "Covered yet" flag per target cell, beside the accumulator.
     let mut seen = vec![false; target.len()];
@@ -435,19 +468,11 @@ where
                 return Ok(());
             }
             if sseg.iter().all(|&s| s) {
-                if let Some(k) = assign {
-                    return k(seg, brow);
-                }
-                if let Some(k) = into {
-                    buf.clear();
-                    buf.extend_from_slice(seg);
-                    return k(buf, brow, seg);
-                }
-                return T::fuse_row_assign(&plan, rule, seg, brow);
+                return fusion.row_assign(buf, seg, brow);
             }
             for ((x, s), y) in seg.iter_mut().zip(sseg).zip(brow) {
                 if *s {
-                    *x = T::fuse_planned(&plan, rule, x, y)?;
+                    *x = fusion.cell(x, y)?;
                 } else {
                     *x = *y;
                     *s = true;

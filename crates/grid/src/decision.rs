@@ -86,30 +86,22 @@ pub struct ClassCounts {
 impl ClassCounts {
     /// Counts the cells of a categorical grid by set.
     pub fn of(grid: &CategoricalGrid) -> Self {
-        Self::of_cells(grid.cells())
+        Self::of_sets(grid.cells().iter().copied())
     }
 
     /// Counts the decisions of a dense grid by set.
     pub fn of_decisions(grid: &MassGrid) -> Self {
-        let mut counts = [0u64; 16];
-        for m in grid.cells() {
-            counts[decide(m).index()] += 1;
-        }
-        ClassCounts { counts }
+        Self::of_sets(grid.cells().iter().map(decide))
     }
 
     /// Counts a map grid by refined set (P counted as {F, D}).
     pub fn of_map(grid: &Raster<dst::MapSet>) -> Self {
-        let mut counts = [0u64; 16];
-        for s in grid.cells() {
-            counts[s.refine().index()] += 1;
-        }
-        ClassCounts { counts }
+        Self::of_sets(grid.cells().iter().map(|s| s.refine()))
     }
 
-    fn of_cells(cells: &[FocalSet]) -> Self {
+    fn of_sets(sets: impl Iterator<Item = FocalSet>) -> Self {
         let mut counts = [0u64; 16];
-        for s in cells {
+        for s in sets {
             counts[s.index()] += 1;
         }
         ClassCounts { counts }
