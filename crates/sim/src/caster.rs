@@ -10,7 +10,7 @@
 
 use glam::{Mat3, Vec3};
 
-use crate::shapes::{Primitive, Shape};
+use crate::shapes::{cylinder_entry, slab, sphere_entry, to_box_frame, Primitive, Shape};
 
 /// What a ray hit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,8 +55,7 @@ impl Prepared {
                 heading,
             } => {
                 let (s, c) = heading.sin_cos();
-                let p = o - center;
-                let lo = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
+                let lo = to_box_frame(o - center, c, s);
                 Prepared::Box { lo, c, s, half }
             }
             Shape::Cylinder {
@@ -88,52 +87,9 @@ impl Prepared {
     #[inline]
     fn entry(&self, d: Vec3) -> Option<f32> {
         match *self {
-            Prepared::Box { lo, c, s, half } => {
-                let ld = Vec3::new(c * d.x + s * d.y, -s * d.x + c * d.y, d.z);
-                crate::shapes::slab(lo, ld, half)
-            }
-            Prepared::Cylinder { px, py, r2, z0, z1 } => {
-                let a = d.x * d.x + d.y * d.y;
-                let (mut t_in, mut t_out);
-                if a < 1e-12 {
-                    if px * px + py * py > r2 {
-                        return None;
-                    }
-                    t_in = f32::NEG_INFINITY;
-                    t_out = f32::INFINITY;
-                } else {
-                    let tc = -(px * d.x + py * d.y) / a;
-                    let (qx, qy) = (px + tc * d.x, py + tc * d.y);
-                    let h2 = r2 - (qx * qx + qy * qy);
-                    if h2 < 0.0 {
-                        return None;
-                    }
-                    let half = (h2 / a).sqrt();
-                    t_in = tc - half;
-                    t_out = tc + half;
-                }
-                if d.z.abs() < 1e-12 {
-                    if 0.0 < z0 || 0.0 > z1 {
-                        return None;
-                    }
-                } else {
-                    let inv = 1.0 / d.z;
-                    let (ta, tb) = (z0 * inv, z1 * inv);
-                    t_in = t_in.max(ta.min(tb));
-                    t_out = t_out.min(ta.max(tb));
-                }
-                (t_in <= t_out && t_in > 0.0).then_some(t_in)
-            }
-            Prepared::Sphere { p, r2 } => {
-                let tc = -p.dot(d);
-                let q = p + tc * d;
-                let h2 = r2 - q.length_squared();
-                if h2 < 0.0 {
-                    return None;
-                }
-                let t = tc - h2.sqrt();
-                (t > 0.0).then_some(t)
-            }
+            Prepared::Box { lo, c, s, half } => slab(lo, to_box_frame(d, c, s), half),
+            Prepared::Cylinder { px, py, r2, z0, z1 } => cylinder_entry(px, py, r2, z0, z1, d),
+            Prepared::Sphere { p, r2 } => sphere_entry(p, r2, d),
             Prepared::Never => None,
         }
     }
@@ -148,8 +104,7 @@ fn near_distance(shape: &Shape, o: Vec3) -> f32 {
             heading,
         } => {
             let (s, c) = heading.sin_cos();
-            let p = o - center;
-            let l = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
+            let l = to_box_frame(o - center, c, s);
             (l.abs() - half).max(Vec3::ZERO).length()
         }
         Shape::Cylinder {

@@ -37,22 +37,7 @@ fn code(kind: Option<AreaKind>) -> u8 {
 impl GroundMap {
     pub(crate) fn new(ground: Ground, areas: &[Area]) -> GroundMap {
         let res = 0.5;
-        let b = areas.iter().map(|a| polygon::bounds(&a.polygon)).fold(
-            [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ],
-            |b, p| {
-                [
-                    b[0].min(p[0]),
-                    b[1].min(p[1]),
-                    b[2].max(p[2]),
-                    b[3].max(p[3]),
-                ]
-            },
-        );
+        let b = polygon::points_bounds(areas.iter().flat_map(|a| &a.polygon));
         let (w, h, origin) = if areas.is_empty() {
             (0, 0, [0.0, 0.0])
         } else {

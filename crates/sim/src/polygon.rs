@@ -19,7 +19,13 @@ pub fn contains(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
 
 /// Axis-aligned bounds `[min_x, min_y, max_x, max_y]` of a polygon.
 pub fn bounds(poly: &[[f64; 2]]) -> [f64; 4] {
-    poly.iter().fold(
+    points_bounds(poly)
+}
+
+/// Axis-aligned bounds `[min_x, min_y, max_x, max_y]` of any points
+/// (infinite and empty, `min > max`, if there are none).
+pub(crate) fn points_bounds<'a>(points: impl IntoIterator<Item = &'a [f64; 2]>) -> [f64; 4] {
+    points.into_iter().fold(
         [
             f64::INFINITY,
             f64::INFINITY,

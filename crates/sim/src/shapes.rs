@@ -82,10 +82,7 @@ impl Shape {
                 heading,
             } => {
                 let (s, c) = heading.sin_cos();
-                let p = o - center;
-                let lp = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
-                let ld = Vec3::new(c * d.x + s * d.y, -s * d.x + c * d.y, d.z);
-                slab(lp, ld, half)
+                slab(to_box_frame(o - center, c, s), to_box_frame(d, c, s), half)
             }
             Shape::Cylinder {
                 x,
@@ -93,55 +90,13 @@ impl Shape {
                 radius,
                 z0,
                 z1,
-            } => {
-                let (px, py) = (o.x - x, o.y - y);
-                let a = d.x * d.x + d.y * d.y;
-                let (mut t_in, mut t_out);
-                let c = px * px + py * py - radius * radius;
-                if a < 1e-12 {
-                    if c > 0.0 {
-                        return None;
-                    }
-                    t_in = f32::NEG_INFINITY;
-                    t_out = f32::INFINITY;
-                } else {
-                    // Closest approach first: stable for far, grazing rays.
-                    let tc = -(px * d.x + py * d.y) / a;
-                    let (qx, qy) = (px + tc * d.x, py + tc * d.y);
-                    let h2 = radius * radius - (qx * qx + qy * qy);
-                    if h2 < 0.0 {
-                        return None;
-                    }
-                    let half = (h2 / a).sqrt();
-                    t_in = tc - half;
-                    t_out = tc + half;
-                }
-                if d.z.abs() < 1e-12 {
-                    if o.z < z0 || o.z > z1 {
-                        return None;
-                    }
-                } else {
-                    let inv = 1.0 / d.z;
-                    let (ta, tb) = ((z0 - o.z) * inv, (z1 - o.z) * inv);
-                    t_in = t_in.max(ta.min(tb));
-                    t_out = t_out.min(ta.max(tb));
-                }
-                (t_in <= t_out && t_in > 0.0).then_some(t_in)
-            }
+            } => cylinder_entry(o.x - x, o.y - y, radius * radius, z0 - o.z, z1 - o.z, d),
             Shape::Sphere { center, radius } => {
                 let p = o - center;
                 if p.length_squared() <= radius * radius {
                     return None;
                 }
-                // Closest approach first: stable for far, grazing rays.
-                let tc = -p.dot(d);
-                let q = p + tc * d;
-                let h2 = radius * radius - q.length_squared();
-                if h2 < 0.0 {
-                    return None;
-                }
-                let t = tc - h2.sqrt();
-                (t > 0.0).then_some(t)
+                sphere_entry(p, radius * radius, d)
             }
         }
     }
@@ -155,8 +110,7 @@ impl Shape {
                 heading,
             } => {
                 let (s, c) = heading.sin_cos();
-                let q = p - center;
-                let l = Vec3::new(c * q.x + s * q.y, -s * q.x + c * q.y, q.z);
+                let l = to_box_frame(p - center, c, s);
                 l.x.abs() <= half.x && l.y.abs() <= half.y && l.z.abs() <= half.z
             }
             Shape::Cylinder {
@@ -169,6 +123,66 @@ impl Shape {
             Shape::Sphere { center, radius } => p.distance(center) <= radius,
         }
     }
+}
+
+/// A world vector in the frame of a box of heading cosine `c` and sine `s`
+/// (the inverse yaw rotation).
+#[inline(always)]
+pub(crate) fn to_box_frame(v: Vec3, c: f32, s: f32) -> Vec3 {
+    Vec3::new(c * v.x + s * v.y, -s * v.x + c * v.y, v.z)
+}
+
+/// Entry distance along the unit direction `d` into a vertical cylinder, from
+/// an origin at `(px, py)` relative to the axis, with squared radius `r2` and
+/// z range `z0..z1` relative to the origin (see [`Shape::ray_entry`]).
+#[inline(always)]
+pub(crate) fn cylinder_entry(px: f32, py: f32, r2: f32, z0: f32, z1: f32, d: Vec3) -> Option<f32> {
+    let a = d.x * d.x + d.y * d.y;
+    let (mut t_in, mut t_out);
+    if a < 1e-12 {
+        if px * px + py * py > r2 {
+            return None;
+        }
+        t_in = f32::NEG_INFINITY;
+        t_out = f32::INFINITY;
+    } else {
+        // Closest approach first: stable for far, grazing rays.
+        let tc = -(px * d.x + py * d.y) / a;
+        let (qx, qy) = (px + tc * d.x, py + tc * d.y);
+        let h2 = r2 - (qx * qx + qy * qy);
+        if h2 < 0.0 {
+            return None;
+        }
+        let half = (h2 / a).sqrt();
+        t_in = tc - half;
+        t_out = tc + half;
+    }
+    if d.z.abs() < 1e-12 {
+        if 0.0 < z0 || 0.0 > z1 {
+            return None;
+        }
+    } else {
+        let inv = 1.0 / d.z;
+        let (ta, tb) = (z0 * inv, z1 * inv);
+        t_in = t_in.max(ta.min(tb));
+        t_out = t_out.min(ta.max(tb));
+    }
+    (t_in <= t_out && t_in > 0.0).then_some(t_in)
+}
+
+/// Entry distance along the unit direction `d` into a sphere of squared radius
+/// `r2`, from an origin at `p` relative to the centre (outside the sphere).
+#[inline(always)]
+pub(crate) fn sphere_entry(p: Vec3, r2: f32, d: Vec3) -> Option<f32> {
+    // Closest approach first: stable for far, grazing rays.
+    let tc = -p.dot(d);
+    let q = p + tc * d;
+    let h2 = r2 - q.length_squared();
+    if h2 < 0.0 {
+        return None;
+    }
+    let t = tc - h2.sqrt();
+    (t > 0.0).then_some(t)
 }
 
 /// Slab test of a ray against a centred axis-aligned box.

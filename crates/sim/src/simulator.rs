@@ -325,20 +325,20 @@ impl Simulator {
     /// result does not depend on the thread count) and the frame's truth.
     pub fn simulate_frame(&self, k: usize) -> SimFrame {
         let time = self.frame_time(k);
-        let mut prims = self.world.statics.clone();
-        prims.extend(self.world.dynamic_at(time));
+        let prims = self.primitives_at(time);
         let g = self.scenario.ground;
         let slope = (g.slope_x as f32, g.slope_y as f32);
         let static_len = self.world.statics.len() as u32;
         let poses: Vec<Isometry3<f64>> = (0..self.sources.len())
             .map(|s| self.true_pose(SourceId(s), time))
             .collect();
+        let poses_f32: Vec<(Vec3, Mat3)> = poses.iter().map(to_f32).collect();
         let casters: Vec<Caster> = self
             .sources
             .par_iter()
             .enumerate()
             .map(|(s, src)| {
-                let (origin, rot) = to_f32(&poses[s]);
+                let (origin, rot) = poses_f32[s];
                 let exclude = match src.mount {
                     Mount::Vehicle { user, .. } => self.world.users[user].instance,
                     Mount::Roadside { .. } => 0,
@@ -378,7 +378,7 @@ impl Simulator {
                     prims: &prims,
                     ground: &self.world.ground,
                     origin: [t.x, t.y, t.z],
-                    rot: to_f32(&poses[s]).1,
+                    rot: poses_f32[s].1,
                     noise: self.scenario.noise,
                     min_range: self.scenario.sensing.min_range_m as f32,
                     seed: self.scenario.seed,
@@ -418,7 +418,8 @@ impl Simulator {
         }
     }
 
-    /// Parallel-free access to the primitives present at `t` (for tests and benches).
+    /// The primitives present at `t`, statics first: what [`Simulator::simulate_frame`]
+    /// casts against (exposed for tests and benches).
     #[doc(hidden)]
     pub fn primitives_at(&self, t: f64) -> Vec<crate::shapes::Primitive> {
         let mut prims = self.world.statics.clone();
