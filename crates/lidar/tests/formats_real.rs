@@ -1,20 +1,11 @@
 //! Readers on the real recordings of the shared data: point counts, value ranges,
 //! label alignment, calibration and pose conversion, other sensors' formats.
 
-use std::path::PathBuf;
+mod common;
 
 use cogrid_lidar::formats::{calib, kitti, nuscenes, ouster, pcd, poses, times};
 use cogrid_lidar::sensor::rings_from_organised;
-
-fn data(sub: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).join(sub);
-    if p.exists() {
-        Some(p)
-    } else {
-        println!("skipped: {} is absent", p.display());
-        None
-    }
-}
+use common::{data, NUSCENES_SWEEP};
 
 #[test]
 fn kitti_scans_and_labels() {
@@ -85,10 +76,7 @@ fn nuscenes_sweep() {
     let Some(dir) = data("nuscenes-mini-single-sweep") else {
         return;
     };
-    let (c, r) = nuscenes::read_pcd_bin(
-        dir.join("n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin"),
-    )
-    .unwrap();
+    let (c, r) = nuscenes::read_pcd_bin(dir.join(NUSCENES_SWEEP)).unwrap();
     assert_eq!((c.len(), r.non_finite_dropped), (34688, 0));
     assert!(c.has_rings());
     assert_eq!(*c.ring.iter().max().unwrap(), 31);
@@ -154,10 +142,7 @@ fn a_real_scan_survives_pcd_ascii_and_binary() {
     let Some(dir) = data("nuscenes-mini-single-sweep") else {
         return;
     };
-    let (c, _) = nuscenes::read_pcd_bin(
-        dir.join("n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin"),
-    )
-    .unwrap();
+    let (c, _) = nuscenes::read_pcd_bin(dir.join(NUSCENES_SWEEP)).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     for enc in [pcd::PcdEncoding::Binary, pcd::PcdEncoding::Ascii] {
         let p = tmp.path().join("scan.pcd");

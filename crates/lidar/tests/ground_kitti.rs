@@ -4,27 +4,17 @@
 //! vegetation 70 included; unlabelled 0 and outlier 1 are not scored.
 //! The bar: mean F1 over scans 0–2 at least 95.0.
 
-use std::path::PathBuf;
+mod common;
 
 use cogrid_lidar::formats::kitti::read_bin_labelled;
 use cogrid_lidar::ground::{score_semantic_kitti, GroundParams, GroundSegmenter};
-
-fn kitti() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/kitti-odom-00-first6"
-    ));
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipped: {} is absent", p.display());
-        None
-    }
-}
+use common::data;
 
 #[test]
 fn strict_f1_on_kitti_scans_0_to_2_is_at_least_95() {
-    let Some(dir) = kitti() else { return };
+    let Some(dir) = data("kitti-odom-00-first6") else {
+        return;
+    };
     let mut seg = GroundSegmenter::new(GroundParams::default());
     let mut f1 = Vec::new();
     for k in 0..3 {
@@ -57,7 +47,9 @@ fn strict_f1_on_kitti_scans_0_to_2_is_at_least_95() {
 
 #[test]
 fn sensor_height_is_estimated_and_ground_heights_are_consistent() {
-    let Some(dir) = kitti() else { return };
+    let Some(dir) = data("kitti-odom-00-first6") else {
+        return;
+    };
     let (cloud, _) = read_bin_labelled(
         dir.join("velodyne/000000.bin"),
         dir.join("labels/000000.label"),

@@ -3,21 +3,12 @@
 //! OS2-128 street scans, a sparse nuScenes HDL-32E sweep with annotated boxes.
 //! Each prints its ground fraction; what is asserted is said at each test.
 
-use std::path::PathBuf;
+mod common;
 
 use cogrid_lidar::formats::{kitti, nuscenes};
 use cogrid_lidar::ground::{GroundParams, GroundScore, GroundSegmenter};
 use cogrid_lidar::{PointCloud, Segmentation};
-
-fn data(sub: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).join(sub);
-    if p.exists() {
-        Some(p)
-    } else {
-        println!("skipped: {} is absent", p.display());
-        None
-    }
-}
+use common::{data, NUSCENES_SWEEP};
 
 fn segment(name: &str, c: &PointCloud) -> (Segmentation, f64, f32) {
     let mut seg = GroundSegmenter::new(GroundParams::default());
@@ -114,10 +105,7 @@ fn nuscenes_sparse_sweep_with_boxes() {
     let Some(dir) = data("nuscenes-mini-single-sweep") else {
         return;
     };
-    let (c, _) = nuscenes::read_pcd_bin(
-        dir.join("n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin"),
-    )
-    .unwrap();
+    let (c, _) = nuscenes::read_pcd_bin(dir.join(NUSCENES_SWEEP)).unwrap();
     let (out, frac, h) = segment("nuScenes HDL-32E", &c);
     // nuScenes' top LiDAR is mounted about 1.84 m above the ground.
     assert!((h - 1.84).abs() < 0.15, "sensor height {h}");

@@ -10,22 +10,15 @@
 //!    plane cannot absorb). Labels stay valid under both, so the strict F1 is kept
 //!    as the measure.
 
+mod common;
+
 use std::path::PathBuf;
 
 use cogrid_lidar::formats::kitti::read_bin_labelled;
 use cogrid_lidar::ground::{score_semantic_kitti, GroundParams, GroundSegmenter};
 use cogrid_lidar::PointCloud;
+use common::data;
 use glam::{Mat3, Vec3};
-
-fn data(sub: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).join(sub);
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipped: {} is absent", p.display());
-        None
-    }
-}
 
 fn npy<T: npyz::Deserialize>(path: PathBuf) -> Vec<T> {
     let bytes = std::fs::read(&path).unwrap();

@@ -38,6 +38,10 @@ impl Scan {
         self.seg.ground.push(ground);
         self.seg.ground_z.push(-SENSOR_H);
     }
+    /// The scan at time 0 from source `id`, sensor at `at`.
+    fn input(&self, id: u32, at: Isometry3<f64>) -> ScanInput<'_> {
+        ScanInput::new(0.0, SourceId(id), &self.cloud, &self.seg, at)
+    }
     /// Ground returns on rays at azimuths `az` (deg) from `r0` to `r1` m.
     fn ground_fan(&mut self, az: impl Iterator<Item = f32>, r0: f32, r1: f32) {
         for a in az {
@@ -156,13 +160,7 @@ fn ground_only_scan_is_free_and_never_occupied() {
             ..no_ego()
         };
         let obs = projector(cfg, 0.25)
-            .project(&ScanInput::new(
-                0.0,
-                SourceId(0),
-                &s.cloud,
-                &s.seg,
-                pose(5.0, 7.0, 0.3),
-            ))
+            .project(&s.input(0, pose(5.0, 7.0, 0.3)))
             .unwrap();
         let g = obs.grid.as_categorical().unwrap();
         assert!(g
@@ -209,7 +207,7 @@ fn two_sources_disagree_conflict_where_they_overlap() {
     b.ground_fan(degs(-20.0, 20.0, 0.25), 2.0, 14.0);
     let cfg = SensorConfig::roadside();
     let (pa, pb) = (projector(cfg.clone(), 0.2), projector(cfg, 0.2));
-    let ia = ScanInput::new(0.0, SourceId(0), &a.cloud, &a.seg, pose(0.0, 0.0, 0.0));
+    let ia = a.input(0, pose(0.0, 0.0, 0.0));
     let ib = ScanInput::new(
         0.01,
         SourceId(1),
@@ -269,8 +267,7 @@ fn ego_footprint_at_known_pose_and_heading() {
     s.add(Vec3::new(1.0, 0.3, -0.5), false, 0);
     s.add(Vec3::new(10.0, 0.0, -SENSOR_H), true, 40);
     let sensor = pose(ex + 0.3, ey, yaw);
-    let input =
-        ScanInput::new(0.0, SourceId(7), &s.cloud, &s.seg, sensor).with_ego_pose(pose(ex, ey, yaw));
+    let input = s.input(7, sensor).with_ego_pose(pose(ex, ey, yaw));
     let obs = projector(cfg, 0.1).project(&input).unwrap();
     assert_eq!(obs.stats.cropped, 1, "the body return is cropped");
     let g = obs.grid.as_categorical().unwrap();
@@ -330,7 +327,7 @@ fn ego_footprint_at_known_pose_and_heading() {
 #[test]
 fn zero_points_give_a_documented_empty_grid() {
     let s = Scan::default();
-    let input = ScanInput::new(0.0, SourceId(0), &s.cloud, &s.seg, pose(3.0, 4.0, 0.0));
+    let input = s.input(0, pose(3.0, 4.0, 0.0));
     let obs = projector(SensorConfig::roadside(), 0.2)
         .project(&input)
         .unwrap();
@@ -362,7 +359,7 @@ fn bad_input_is_a_typed_error_never_a_panic() {
     let p = projector(no_ego(), 0.2);
     let mut bad = pose(0.0, 0.0, 0.0);
     bad.translation.x = f64::NAN;
-    let r = p.project(&ScanInput::new(0.0, SourceId(1), &s.cloud, &s.seg, bad));
+    let r = p.project(&s.input(1, bad));
     assert!(
         matches!(
             r,
@@ -377,12 +374,8 @@ fn bad_input_is_a_typed_error_never_a_panic() {
     let mut bad_rot = pose(0.0, 0.0, 0.0);
     bad_rot.rotation =
         UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0));
-    assert!(p
-        .project(&ScanInput::new(0.0, SourceId(1), &s.cloud, &s.seg, bad_rot))
-        .is_err());
-    let r = p.project(
-        &ScanInput::new(0.0, SourceId(1), &s.cloud, &s.seg, pose(0.0, 0.0, 0.0)).with_ego_pose(bad),
-    );
+    assert!(p.project(&s.input(1, bad_rot)).is_err());
+    let r = p.project(&s.input(1, pose(0.0, 0.0, 0.0)).with_ego_pose(bad));
     assert!(matches!(
         r,
         Err(ObserveError::NonFinitePose { which: "ego", .. })
@@ -417,34 +410,12 @@ fn bad_input_is_a_typed_error_never_a_panic() {
     nan.add(Vec3::new(f32::NAN, 0.0, 0.0), false, 0);
     nan.add(Vec3::new(5.0, 0.0, -SENSOR_H), true, 40);
     nan.seg.ground_z[0] = f32::NAN;
-    let obs = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(1),
-            &nan.cloud,
-            &nan.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
-        .unwrap();
+    let obs = p.project(&nan.input(1, pose(0.0, 0.0, 0.0))).unwrap();
     assert_eq!((obs.stats.non_finite, obs.stats.ground), (1, 1));
     // Lattice mismatch: different resolutions or an origin off the lattice.
-    let o1 = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(1),
-            &s.cloud,
-            &s.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
-        .unwrap();
+    let o1 = p.project(&s.input(1, pose(0.0, 0.0, 0.0))).unwrap();
     let o2 = projector(no_ego(), 0.25)
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(2),
-            &s.cloud,
-            &s.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
+        .project(&s.input(2, pose(0.0, 0.0, 0.0)))
         .unwrap();
     assert!(matches!(
         fuse(0.0, &[o1.clone(), o2]),
@@ -493,28 +464,12 @@ fn fixed_map_bounds_clip_the_window() {
     s.ground_fan(degs(-10.0, 10.0, 0.5), 2.0, 20.0);
     let map = GridGeometry::new(-5.0, -5.0, 0.5, 20, 20).unwrap(); // x, y ∈ [-5, 5)
     let p = Projector::new(no_ego(), ObservationLattice::with_bounds(map).unwrap()).unwrap();
-    let obs = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(0),
-            &s.cloud,
-            &s.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
-        .unwrap();
+    let obs = p.project(&s.input(0, pose(0.0, 0.0, 0.0))).unwrap();
     assert!(obs.extent.max_x <= 5.0 && obs.extent.min_x >= -5.0);
     assert!(obs.stats.outside_window > 0);
     assert_eq!(at(&obs.grid, 4.9, 0.1), FocalSet::F);
     // A sensor far outside the bounds: an empty observation.
-    let far = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(0),
-            &s.cloud,
-            &s.seg,
-            pose(500.0, 0.0, 0.0),
-        ))
-        .unwrap();
+    let far = p.project(&s.input(0, pose(500.0, 0.0, 0.0))).unwrap();
     assert!(far.is_empty());
 }
 
@@ -536,13 +491,7 @@ fn graded_masses_follow_the_documented_formula() {
         ..SensorConfig::roadside()
     };
     let obs = projector(cfg, 0.5)
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(0),
-            &s.cloud,
-            &s.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
+        .project(&s.input(0, pose(0.0, 0.0, 0.0)))
         .unwrap();
     let m = obs.grid.mass_at(10.05, 0.05);
     assert!((m.get(FocalSet::O) - (1.0 - 0.4f32.powi(3))).abs() < 1e-6);
@@ -609,7 +558,7 @@ fn polar_and_reference(s: &Scan, p: Isometry3<f64>, bins: u32) -> (Observation, 
         },
         0.25,
     );
-    let i = ScanInput::new(0.0, SourceId(0), &s.cloud, &s.seg, p);
+    let i = s.input(0, p);
     (polar.project(&i).unwrap(), reference.project(&i).unwrap())
 }
 
@@ -835,13 +784,7 @@ fn recorded_vehicle_body_gives_footprint_and_crop_box() {
     );
     // Footprint at the sensor pose: the body centre is 0.5 m behind the sensor.
     let s = Scan::default();
-    let input = ScanInput::new(
-        0.0,
-        SourceId(0),
-        &s.cloud,
-        &s.seg,
-        pose(10.0, 20.0, 90f64.to_radians()),
-    );
+    let input = s.input(0, pose(10.0, 20.0, 90f64.to_radians()));
     let obs = projector(cfg, 0.1).project(&input).unwrap();
     // Heading north: the body spans y ∈ [20 − 0.5 − 2, 20 − 0.5 + 2], x ∈ [9, 11].
     assert_eq!(at(&obs.grid, 10.0, 17.55), FocalSet::D);
@@ -856,24 +799,8 @@ fn sources_absurdly_far_apart_are_an_error_not_an_allocation() {
     let mut s = Scan::default();
     s.ground_fan(degs(0.0, 5.0, 1.0), 2.0, 4.0);
     let p = projector(SensorConfig::roadside(), 0.1);
-    let a = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(0),
-            &s.cloud,
-            &s.seg,
-            pose(0.0, 0.0, 0.0),
-        ))
-        .unwrap();
-    let b = p
-        .project(&ScanInput::new(
-            0.0,
-            SourceId(1),
-            &s.cloud,
-            &s.seg,
-            pose(1e7, 1e7, 0.0),
-        ))
-        .unwrap();
+    let a = p.project(&s.input(0, pose(0.0, 0.0, 0.0))).unwrap();
+    let b = p.project(&s.input(1, pose(1e7, 1e7, 0.0))).unwrap();
     assert!(matches!(
         fuse(0.0, &[a, b]),
         Err(ObserveError::BadConfig(_))

@@ -167,15 +167,7 @@ fn label_count_mismatch_is_an_error() {
 
 #[test]
 fn sensor_names_round_trip() {
-    for m in [
-        SensorModel::Vlp16,
-        SensorModel::Vlp32c,
-        SensorModel::Hdl32e,
-        SensorModel::Hdl64e,
-        SensorModel::Vls128,
-        SensorModel::Os1_64,
-        SensorModel::Os1_128,
-    ] {
+    for m in SensorModel::ALL {
         assert_eq!(parse_sensor_model(&sensor_model_name(m)), Some(m));
     }
     assert_eq!(parse_sensor_model("VLP32C"), Some(SensorModel::Vlp32c));

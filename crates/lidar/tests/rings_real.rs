@@ -1,21 +1,12 @@
 //! Ring recovery on real scans: from KITTI's scan order (its files store no ring),
 //! and from elevation checked against the rings stored by nuScenes and Ouster.
 
-use std::path::PathBuf;
+mod common;
 
 use cogrid_lidar::formats::{kitti, nuscenes, ouster};
 use cogrid_lidar::sensor::{rings_from_elevation, rings_from_scan_order};
 use cogrid_lidar::{PointCloud, SensorModel};
-
-fn data(sub: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).join(sub);
-    if p.exists() {
-        Some(p)
-    } else {
-        println!("skipped: {} is absent", p.display());
-        None
-    }
-}
+use common::{data, NUSCENES_SWEEP};
 
 /// Median elevation (degrees) of each ring.
 fn ring_elevations(c: &PointCloud, rings: &[u16], n: usize) -> Vec<f32> {
@@ -100,10 +91,7 @@ fn nuscenes_rings_from_elevation_match_the_stored_rings() {
     let Some(dir) = data("nuscenes-mini-single-sweep") else {
         return;
     };
-    let (c, _) = nuscenes::read_pcd_bin(
-        dir.join("n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin"),
-    )
-    .unwrap();
+    let (c, _) = nuscenes::read_pcd_bin(dir.join(NUSCENES_SWEEP)).unwrap();
     let by_el = rings_from_elevation(&c, SensorModel::Hdl32e.elevation_table());
     for band in [0.0..10.0, 10.0..1e3] {
         let (eq, one, n) = agreement(&c, &by_el, band.clone());

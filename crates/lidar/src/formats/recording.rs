@@ -76,17 +76,6 @@ pub struct SourceInfo {
     pub vehicle: Option<VehicleBody>,
 }
 
-/// Sensor models known by name.
-const KNOWN_MODELS: [SensorModel; 7] = [
-    SensorModel::Vlp16,
-    SensorModel::Vlp32c,
-    SensorModel::Hdl32e,
-    SensorModel::Hdl64e,
-    SensorModel::Vls128,
-    SensorModel::Os1_64,
-    SensorModel::Os1_128,
-];
-
 /// The lower-case name of a sensor model as written in `source.toml` (`Vlp32c` → `vlp32c`).
 pub fn sensor_model_name(model: SensorModel) -> String {
     format!("{model:?}").to_lowercase()
@@ -94,7 +83,7 @@ pub fn sensor_model_name(model: SensorModel) -> String {
 
 /// The sensor model of a name written by [`sensor_model_name`] (case-insensitive).
 pub fn parse_sensor_model(name: &str) -> Option<SensorModel> {
-    KNOWN_MODELS
+    SensorModel::ALL
         .into_iter()
         .find(|m| sensor_model_name(*m).eq_ignore_ascii_case(name.trim()))
 }
@@ -421,12 +410,14 @@ impl SourceWriter {
         let k = self.poses.len();
         kitti::write_bin(scan_path(&self.dir, k), cloud)?;
         if cloud.has_labels() {
-            let inst = if cloud.instance.len() == cloud.len() {
-                cloud.instance.clone()
+            let zeros;
+            let inst: &[u16] = if cloud.instance.len() == cloud.len() {
+                &cloud.instance
             } else {
-                vec![0; cloud.len()]
+                zeros = vec![0; cloud.len()];
+                &zeros
             };
-            kitti::write_labels(label_path(&self.dir, k), &cloud.label, &inst)?;
+            kitti::write_labels(label_path(&self.dir, k), &cloud.label, inst)?;
         }
         self.poses.push(*pose);
         self.times.push(time);

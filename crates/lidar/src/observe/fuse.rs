@@ -8,7 +8,7 @@
 //! AND of focal sets); if any observation is dense, the result is dense.
 
 use cogrid_dst_core::rules::{Conjunctive, Rule};
-use cogrid_dst_core::{FocalSet, Mass};
+use cogrid_dst_core::{FocalSet, Mass, MassError};
 use cogrid_grid::{CategoricalGrid, MassGrid};
 use rayon::prelude::*;
 
@@ -91,73 +91,52 @@ pub fn fuse_with<R: Rule>(
         .iter()
         .all(|o| matches!(o.grid, ObservationGrid::Categorical(_)));
 
-    // For each output row band, fold every source's overlapping rows into it.
     let grid = if all_categorical {
-        let mut cells = vec![FocalSet::THETA; w * h];
-        cells
-            .par_chunks_mut(w * ROWS_PER_TASK)
-            .enumerate()
-            .try_for_each(|(band, out)| {
-                let row0 = union.row0 + (band * ROWS_PER_TASK) as i64;
-                for (o, r) in observations.iter().zip(&rects) {
-                    let ObservationGrid::Categorical(g) = &o.grid else {
-                        unreachable!()
-                    };
-                    for_overlap_rows(
-                        &union,
-                        r,
-                        row0,
-                        out.len() / w,
-                        |out_row, src_row, c_out, c_src, len| {
-                            let dst = &mut out[out_row * w + c_out..out_row * w + c_out + len];
-                            let src = &g.row(src_row)[c_src..c_src + len];
-                            for (d, &s) in dst.iter_mut().zip(src) {
-                                *d = rule.combine_categorical(*d, s)?;
-                            }
-                            Ok::<(), cogrid_dst_core::MassError>(())
-                        },
-                    )?;
+        let cells = fold_bands(
+            &union,
+            observations,
+            &rects,
+            w,
+            h,
+            FocalSet::THETA,
+            |o, row, dst| {
+                let ObservationGrid::Categorical(g) = &o.grid else {
+                    unreachable!()
+                };
+                let src = &g.row(row)[..dst.len()];
+                for (d, &s) in dst.iter_mut().zip(src) {
+                    *d = rule.combine_categorical(*d, s)?;
                 }
-                Ok::<(), cogrid_dst_core::MassError>(())
-            })?;
+                Ok(())
+            },
+        )?;
         ObservationGrid::Categorical(CategoricalGrid::from_vec(geo, cells).expect("sized"))
     } else {
-        let mut cells = vec![Mass::vacuous(); w * h];
-        cells
-            .par_chunks_mut(w * ROWS_PER_TASK)
-            .enumerate()
-            .try_for_each(|(band, out)| {
-                let row0 = union.row0 + (band * ROWS_PER_TASK) as i64;
-                for (o, r) in observations.iter().zip(&rects) {
-                    for_overlap_rows(
-                        &union,
-                        r,
-                        row0,
-                        out.len() / w,
-                        |out_row, src_row, c_out, c_src, len| {
-                            let dst = &mut out[out_row * w + c_out..out_row * w + c_out + len];
-                            match &o.grid {
-                                ObservationGrid::Categorical(g) => {
-                                    for (d, &s) in
-                                        dst.iter_mut().zip(&g.row(src_row)[c_src..c_src + len])
-                                    {
-                                        *d = rule.combine(d, &Mass::categorical(s))?;
-                                    }
-                                }
-                                ObservationGrid::Dense(g) => {
-                                    for (d, s) in
-                                        dst.iter_mut().zip(&g.row(src_row)[c_src..c_src + len])
-                                    {
-                                        *d = rule.combine(d, s)?;
-                                    }
-                                }
-                            }
-                            Ok::<(), cogrid_dst_core::MassError>(())
-                        },
-                    )?;
+        let cells = fold_bands(
+            &union,
+            observations,
+            &rects,
+            w,
+            h,
+            Mass::vacuous(),
+            |o, row, dst| {
+                match &o.grid {
+                    ObservationGrid::Categorical(g) => {
+                        let src = &g.row(row)[..dst.len()];
+                        for (d, &s) in dst.iter_mut().zip(src) {
+                            *d = rule.combine(d, &Mass::categorical(s))?;
+                        }
+                    }
+                    ObservationGrid::Dense(g) => {
+                        let src = &g.row(row)[..dst.len()];
+                        for (d, s) in dst.iter_mut().zip(src) {
+                            *d = rule.combine(d, s)?;
+                        }
+                    }
                 }
-                Ok::<(), cogrid_dst_core::MassError>(())
-            })?;
+                Ok(())
+            },
+        )?;
         ObservationGrid::Dense(MassGrid::from_vec(geo, cells).expect("sized"))
     };
     Ok(FusedObservation {
@@ -168,15 +147,51 @@ pub fn fuse_with<R: Rule>(
     })
 }
 
+/// A `w × h` grid of `init` cells on the union window into which every
+/// observation's overlapping rows are folded, one band of rows per parallel
+/// task: `fold_row(o, src_row, dst)` folds the first `dst.len()` cells of row
+/// `src_row` of `o` into `dst`.
+fn fold_bands<T: Clone + Send>(
+    union: &CellRect,
+    observations: &[Observation],
+    rects: &[CellRect],
+    w: usize,
+    h: usize,
+    init: T,
+    fold_row: impl Fn(&Observation, usize, &mut [T]) -> Result<(), MassError> + Sync,
+) -> Result<Vec<T>, MassError> {
+    let mut cells = vec![init; w * h];
+    cells
+        .par_chunks_mut(w * ROWS_PER_TASK)
+        .enumerate()
+        .try_for_each(|(band, out)| {
+            let row0 = union.row0 + (band * ROWS_PER_TASK) as i64;
+            for (o, r) in observations.iter().zip(rects) {
+                for_overlap_rows(
+                    union,
+                    r,
+                    row0,
+                    out.len() / w,
+                    |out_row, src_row, c_out, len| {
+                        let start = out_row * w + c_out;
+                        fold_row(o, src_row, &mut out[start..start + len])
+                    },
+                )?;
+            }
+            Ok(())
+        })?;
+    Ok(cells)
+}
+
 /// For output rows `band_row0 .. band_row0 + band_rows` (lattice rows) of the
-/// union, calls `f(out_row_in_band, src_row, out_col, src_col, len)` for each
-/// row where source rect `src` overlaps.
+/// union, calls `f(out_row_in_band, src_row, out_col, len)` for each row
+/// where source rect `src` overlaps (from the source's first column).
 fn for_overlap_rows<E>(
     union: &CellRect,
     src: &CellRect,
     band_row0: i64,
     band_rows: usize,
-    mut f: impl FnMut(usize, usize, usize, usize, usize) -> Result<(), E>,
+    mut f: impl FnMut(usize, usize, usize, usize) -> Result<(), E>,
 ) -> Result<(), E> {
     if src.is_empty() {
         return Ok(());
@@ -190,7 +205,6 @@ fn for_overlap_rows<E>(
             (row - band_row0) as usize,
             (row - src.row0) as usize,
             c_out,
-            0,
             len,
         )?;
     }

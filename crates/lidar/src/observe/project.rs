@@ -336,46 +336,24 @@ impl Projector {
         } else {
             1
         });
-        match (cfg.free_space, graded) {
-            (FreeSpaceMode::Off, false) => self.scan_points::<MODE_OFF, false>(
-                scan,
-                &local,
-                &mut canvas,
-                &mut bins,
-                &mut stats,
-            ),
-            (FreeSpaceMode::Off, true) => {
-                self.scan_points::<MODE_OFF, true>(scan, &local, &mut canvas, &mut bins, &mut stats)
-            }
-            (FreeSpaceMode::Polar, false) => self.scan_points::<MODE_POLAR, false>(
-                scan,
-                &local,
-                &mut canvas,
-                &mut bins,
-                &mut stats,
-            ),
-            (FreeSpaceMode::Polar, true) => self.scan_points::<MODE_POLAR, true>(
-                scan,
-                &local,
-                &mut canvas,
-                &mut bins,
-                &mut stats,
-            ),
-            (FreeSpaceMode::PerPoint, false) => self.scan_points::<MODE_PER_POINT, false>(
-                scan,
-                &local,
-                &mut canvas,
-                &mut bins,
-                &mut stats,
-            ),
-            (FreeSpaceMode::PerPoint, true) => self.scan_points::<MODE_PER_POINT, true>(
-                scan,
-                &local,
-                &mut canvas,
-                &mut bins,
-                &mut stats,
-            ),
-        }
+        // One specialisation of the per-point pass per mode and mass model.
+        type Pass = fn(
+            &Projector,
+            &ScanInput<'_>,
+            &Local,
+            &mut Canvas,
+            &mut PolarBins,
+            &mut ObservationStats,
+        );
+        let pass: Pass = match (cfg.free_space, graded) {
+            (FreeSpaceMode::Off, false) => Self::scan_points::<MODE_OFF, false>,
+            (FreeSpaceMode::Off, true) => Self::scan_points::<MODE_OFF, true>,
+            (FreeSpaceMode::Polar, false) => Self::scan_points::<MODE_POLAR, false>,
+            (FreeSpaceMode::Polar, true) => Self::scan_points::<MODE_POLAR, true>,
+            (FreeSpaceMode::PerPoint, false) => Self::scan_points::<MODE_PER_POINT, false>,
+            (FreeSpaceMode::PerPoint, true) => Self::scan_points::<MODE_PER_POINT, true>,
+        };
+        pass(self, scan, &local, &mut canvas, &mut bins, &mut stats);
         if cfg.free_space == FreeSpaceMode::Polar {
             stats.rays += if graded {
                 trace_bins::<true>(&bins, &local, &mut canvas)
