@@ -130,7 +130,19 @@ pub struct CellScores {
 }
 
 impl CellScores {
-    fn from_confusion(confusion: [[u64; 5]; 4]) -> CellScores {
+    /// The scores of a confusion matrix (`confusion[truth][predicted]`, as in
+    /// [`CellScores::confusion`]), e.g. one summed over several frames.
+    ///
+    /// ```
+    /// use cogrid_eval::cells::CellScores;
+    /// let mut c = [[0u64; 5]; 4];
+    /// c[0][0] = 3; // passable seen passable
+    /// c[0][4] = 1; // passable left undecided
+    /// let s = CellScores::from_confusion(c);
+    /// assert_eq!((s.cells, s.accuracy, s.decided), (4, Some(0.75), Some(0.75)));
+    /// assert_eq!(s.iou[0], Some(0.75));
+    /// ```
+    pub fn from_confusion(confusion: [[u64; 5]; 4]) -> CellScores {
         let cells: u64 = confusion.iter().flatten().sum();
         let mut iou = [None; 4];
         for c in 0..4 {

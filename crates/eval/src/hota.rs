@@ -19,7 +19,7 @@
 //! every score is 0 except LocA, which is 1; a ratio with an empty denominator
 //! uses `max(1, ·)` as TrackEval does.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 use crate::assign::{distance, max_weight_matching};
 use crate::tracking::{validate, TrackingFrame};
@@ -126,7 +126,7 @@ pub fn hota(frames: &[TrackingFrame], gate: f64) -> Result<Hota, EvalError> {
     let (ng, nh) = (gi.len(), hi.len());
     let mut gt_count = vec![0usize; ng];
     let mut hy_count = vec![0usize; nh];
-    let mut potential: HashMap<(usize, usize), f64> = HashMap::new();
+    let mut potential: BTreeMap<(usize, usize), f64> = BTreeMap::new();
 
     // similarity matrices per frame
     let sims: Vec<Vec<f64>> = frames
@@ -150,7 +150,7 @@ pub fn hota(frames: &[TrackingFrame], gate: f64) -> Result<Hota, EvalError> {
     let mut fnc = [0usize; ALPHA_COUNT];
     let mut fpc = [0usize; ALPHA_COUNT];
     let mut loc = [0.0f64; ALPHA_COUNT];
-    let mut matches: Vec<HashMap<(usize, usize), usize>> = vec![HashMap::new(); ALPHA_COUNT];
+    let mut matches: Vec<BTreeMap<(usize, usize), usize>> = vec![BTreeMap::new(); ALPHA_COUNT];
 
     if total_gt == 0 || total_hy == 0 {
         // TrackEval's early return: nothing can match; LocA is 1
@@ -231,7 +231,7 @@ fn finish(
     fnc: [usize; ALPHA_COUNT],
     fpc: [usize; ALPHA_COUNT],
     loc: [f64; ALPHA_COUNT],
-    matches: &[HashMap<(usize, usize), usize>],
+    matches: &[BTreeMap<(usize, usize), usize>],
     gt_count: &[usize],
     hy_count: &[usize],
     loc_is_final: bool,
