@@ -11,7 +11,7 @@ use cogrid_eval::{
     extract_objects, is_dynamic, is_mostly_dynamic, is_static, Dbscan, Gate, Object, Protocol,
     RoiMode,
 };
-use cogrid_grid::{CategoricalGrid, GridGeometry, Lattice, MapGrid, Raster};
+use cogrid_grid::{CategoricalGrid, Extent, GridGeometry, Lattice, MapGrid, Raster};
 use cogrid_lidar::observe::ObservationGrid;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -155,13 +155,7 @@ impl Pipeline {
         };
         outputs.background_map(&map)?;
         outputs.static_objects(&statics)?;
-        let first_obs = observed
-            .fused
-            .iter()
-            .flatten()
-            .next()
-            .map(|f| &f.fused.grid);
-        if let (Some(tr), Some(_)) = (truth.and_then(|t| t.raster.as_ref()), first_obs) {
+        if let Some(tr) = truth.and_then(|t| t.raster.as_ref()) {
             let mid = frames.frame_time(n / 2);
             outputs.truth_picture(&tr(fusion.geometry(), mid), "truth_mid.png")?;
         }
@@ -210,10 +204,7 @@ fn accumulate(
 ) -> Result<(MapGrid, Raster<bool>), PipelineError> {
     let mut acc = RunAccumulator::new(observed.map_geometry, cfg.map)?;
     for f in observed.fused.iter().flatten() {
-        match &f.fused.grid {
-            ObservationGrid::Categorical(g) => acc.add(g)?,
-            ObservationGrid::Dense(g) => acc.add(g)?,
-        };
+        acc.add(as_observation(&f.fused.grid))?;
         pb.inc(1);
     }
     let mut seen = Raster::filled(*acc.geometry(), false);
@@ -255,27 +246,24 @@ fn filter_window(
         return Ok(*map);
     };
     let m = map.extent();
-    let (mut e, p) = (m, roi.polygon());
-    e.min_x = p
-        .iter()
-        .map(|q| q[0])
-        .fold(f64::INFINITY, f64::min)
-        .max(m.min_x);
-    e.min_y = p
-        .iter()
-        .map(|q| q[1])
-        .fold(f64::INFINITY, f64::min)
-        .max(m.min_y);
-    e.max_x = p
-        .iter()
-        .map(|q| q[0])
-        .fold(f64::NEG_INFINITY, f64::max)
-        .min(m.max_x);
-    e.max_y = p
-        .iter()
-        .map(|q| q[1])
-        .fold(f64::NEG_INFINITY, f64::max)
-        .min(m.max_y);
+    let mut e = roi.polygon().iter().fold(
+        Extent {
+            min_x: f64::INFINITY,
+            min_y: f64::INFINITY,
+            max_x: f64::NEG_INFINITY,
+            max_y: f64::NEG_INFINITY,
+        },
+        |e, q| Extent {
+            min_x: e.min_x.min(q[0]),
+            min_y: e.min_y.min(q[1]),
+            max_x: e.max_x.max(q[0]),
+            max_y: e.max_y.max(q[1]),
+        },
+    );
+    e.min_x = e.min_x.max(m.min_x);
+    e.min_y = e.min_y.max(m.min_y);
+    e.max_x = e.max_x.min(m.max_x);
+    e.max_y = e.max_y.min(m.max_y);
     if e.min_x >= e.max_x || e.min_y >= e.max_y {
         return Ok(*map);
     }
@@ -330,8 +318,6 @@ fn final_pass(
                     protocol.gate,
                 )?;
             }
-        }
-        if let Some(out) = outputs {
             if let Some(f) = observed.fused[k].as_ref() {
                 out.frame_pictures(
                     k,
@@ -423,14 +409,21 @@ impl FinalGrid<'_> {
     }
 }
 
+/// An observation grid of either kind as a bgmap observation.
+fn as_observation(g: &ObservationGrid) -> &dyn cogrid_bgmap::Observation {
+    match g {
+        ObservationGrid::Categorical(g) => g,
+        ObservationGrid::Dense(g) => g,
+    }
+}
+
 /// A frame's fused observation as a bgmap observation (vacuous when skipped).
 struct ObsRef<'a>(Option<&'a FrameObservation>, &'a CategoricalGrid);
 
 impl ObsRef<'_> {
     fn inner(&self) -> &dyn cogrid_bgmap::Observation {
-        match self.0.map(|f| &f.fused.grid) {
-            Some(ObservationGrid::Categorical(g)) => g,
-            Some(ObservationGrid::Dense(g)) => g,
+        match self.0 {
+            Some(f) => as_observation(&f.fused.grid),
             None => self.1,
         }
     }

@@ -43,23 +43,14 @@ pub struct CellSummary {
 impl CellSummary {
     /// Scores from a summed confusion matrix.
     pub fn from_confusion(confusion: [[u64; 5]; 4], frames: usize) -> Self {
-        let cells: u64 = confusion.iter().flatten().sum();
+        let s = cogrid_eval::cells::CellScores::from_confusion(confusion);
         let correct: u64 = (0..4).map(|c| confusion[c][c]).sum();
-        let undecided: u64 = (0..4).map(|t| confusion[t][4]).sum();
-        let mut iou = [None; 4];
-        for (c, v) in iou.iter_mut().enumerate() {
-            let tp = confusion[c][c];
-            let fnc = confusion[c].iter().sum::<u64>() - tp;
-            let fp = (0..4).map(|t| confusion[t][c]).sum::<u64>() - tp;
-            let den = tp + fp + fnc;
-            *v = (den > 0).then(|| tp as f64 / den as f64);
-        }
-        let decided = cells - undecided;
+        let decided = s.cells - (0..4).map(|t| confusion[t][4]).sum::<u64>();
         CellSummary {
             frames,
             confusion,
-            iou,
-            accuracy: (cells > 0).then(|| correct as f64 / cells as f64),
+            iou: s.iou,
+            accuracy: s.accuracy,
             accuracy_decided: (decided > 0).then(|| correct as f64 / decided as f64),
         }
     }

@@ -13,6 +13,7 @@
 
 use cogrid_dst_core::MapSet;
 use cogrid_eval::cells::{decide_focal, decide_map, score_background_map, score_cells, CellScores};
+use cogrid_eval::interpolate::TIME_TOLERANCE;
 use cogrid_eval::truth::TruthBox;
 use cogrid_eval::{
     assign, clear_mot, hota, identity, DetectionAccumulator, Protocol, RoiMode, Tracked,
@@ -25,9 +26,11 @@ use crate::tracker::TrackedObject;
 use crate::truth::{RasterFn, StaticTruth};
 use crate::{FrameSource, PipelineError, Truth};
 
+/// `true` if the static object is present from the first frame to the last.
 fn whole_sequence(s: &StaticTruth, frames: &dyn FrameSource) -> bool {
     let n = frames.frame_count();
-    s.from <= frames.frame_time(0) + 1e-6 && s.to > frames.frame_time(n - 1) - 1e-6
+    s.from <= frames.frame_time(0) + TIME_TOLERANCE
+        && s.to > frames.frame_time(n - 1) - TIME_TOLERANCE
 }
 
 /// Accumulates per-frame scores of one filter mode.
@@ -91,7 +94,7 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         let truth = self.truth?;
         let t = self.frames.frame_time(k);
         if let Some([from, to]) = truth.span {
-            if t < from - 1e-6 || t > to + 1e-6 {
+            if t < from - TIME_TOLERANCE || t > to + TIME_TOLERANCE {
                 return None;
             }
         }
@@ -105,18 +108,14 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         tracked: &[TrackedObject],
         final_grid: &CategoricalGrid,
     ) -> Result<(), PipelineError> {
-        let objects: Vec<cogrid_eval::Object> = tracked.iter().map(|t| t.object).collect();
-        let objects = &objects[..];
-        let Some(truth) = self.truth else {
-            return Ok(());
-        };
-        let Some((boxes, ignored)) = self.truth_of(k) else {
+        let (Some(truth), Some((boxes, ignored))) = (self.truth, self.truth_of(k)) else {
             return Ok(());
         };
         self.scored_frames += 1;
+        let objects: Vec<cogrid_eval::Object> = tracked.iter().map(|t| t.object).collect();
         let acc = self.detections.as_mut().expect("present with truth");
         self.protocol
-            .add_frame_ignoring(acc, k as u64, objects, &boxes, &ignored)?;
+            .add_frame_ignoring(acc, k as u64, &objects, &boxes, &ignored)?;
         self.tracking
             .push(self.tracking_frame(k, tracked, &boxes, &ignored)?);
         if let Some(raster) = &truth.raster {

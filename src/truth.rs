@@ -63,6 +63,16 @@ pub struct StaticTruth {
     pub to: f64,
 }
 
+impl From<&cogrid_sim::StaticObject> for StaticTruth {
+    fn from(s: &cogrid_sim::StaticObject) -> Self {
+        StaticTruth {
+            center: [s.x, s.y],
+            from: s.present_from,
+            to: s.present_to,
+        }
+    }
+}
+
 fn sim_box(frame: usize, time: f64, b: &cogrid_sim::TruthBox) -> TruthBox {
     TruthBox {
         frame: frame as u64,
@@ -107,15 +117,7 @@ impl<'a> Truth<'a> {
                     .collect::<Vec<_>>()
             }))?,
         };
-        let statics = sim
-            .static_objects()
-            .iter()
-            .map(|s| StaticTruth {
-                center: [s.x, s.y],
-                from: s.present_from,
-                to: s.present_to,
-            })
-            .collect();
+        let statics = sim.static_objects().iter().map(StaticTruth::from).collect();
         let roi = Some(Roi::new(sim.roi().to_vec())?);
         let raster: RasterFn<'a> = Box::new(move |g: &GridGeometry, t: f64| {
             let codes =
@@ -157,11 +159,7 @@ impl<'a> Truth<'a> {
         let statics = if statics_path.exists() {
             cogrid_sim::read_static_objects_csv(&statics_path)?
                 .iter()
-                .map(|s| StaticTruth {
-                    center: [s.x, s.y],
-                    from: s.present_from,
-                    to: s.present_to,
-                })
+                .map(StaticTruth::from)
                 .collect()
         } else {
             Vec::new()
