@@ -5,6 +5,7 @@ use std::path::Path;
 use cogrid_bgmap::{FilterMode, FilterParams, MapParams};
 use cogrid_lidar::ground::GroundParams;
 use cogrid_lidar::observe::{FrameClock, SensorConfig};
+use cogrid_track::TrackConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::PipelineError;
@@ -50,6 +51,9 @@ pub struct PipelineConfig {
     pub output: OutputConfig,
     /// Report, skip and count a bad frame instead of stopping on it. Default false.
     pub skip_bad_frames: bool,
+    /// The object level (`[track]`): tracked, box-shaped, smoothed objects
+    /// above the final grids of the configured filter mode (see [`TrackConfig`]).
+    pub track: TrackConfig,
 }
 
 /// Object extraction (DBSCAN) and the object-wise protocol.
@@ -68,6 +72,10 @@ pub struct EvalConfig {
     pub roi_objects_only: bool,
     /// Score cells against the truth raster every this many frames (0: never). Default 10.
     pub cell_score_every: usize,
+    /// Observable truth: an object counts as observable at frame t when some
+    /// source got at least this many returns on it within ±`track.bridge_max_s`
+    /// of t (needs instance labels in the scans). Default 1.
+    pub observable_min_returns: u64,
 }
 
 /// Which pictures to write.
@@ -121,6 +129,7 @@ impl Default for PipelineConfig {
             eval: EvalConfig::default(),
             output: OutputConfig::default(),
             skip_bad_frames: false,
+            track: TrackConfig::default(),
         }
     }
 }
@@ -134,6 +143,7 @@ impl Default for EvalConfig {
             gate_inclusive: true,
             roi_objects_only: false,
             cell_score_every: 10,
+            observable_min_returns: 1,
         }
     }
 }
@@ -214,6 +224,9 @@ impl PipelineConfig {
         self.roadside.validate()?;
         self.map.validate()?;
         self.filter.validate()?;
+        self.track
+            .validate()
+            .map_err(|e| PipelineError::Config(e.to_string()))?;
         Ok(())
     }
 }

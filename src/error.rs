@@ -49,6 +49,9 @@ pub enum PipelineError {
     /// Simulation failure.
     #[error(transparent)]
     Sim(#[from] cogrid_sim::SimError),
+    /// Object-level failure (tracking, smoothing, tracks files).
+    #[error(transparent)]
+    Track(#[from] cogrid_track::TrackError),
     /// Writing an output failed.
     #[error("{path}: {source}")]
     Io {

@@ -26,6 +26,7 @@ pub use cogrid_eval as eval;
 pub use cogrid_grid as grid;
 pub use cogrid_lidar as lidar;
 pub use cogrid_sim as sim;
+pub use cogrid_track as track;
 
 mod config;
 mod error;
@@ -39,6 +40,7 @@ mod pipeline;
 mod report;
 mod scoring;
 mod source;
+mod track_scoring;
 mod tracker;
 mod truth;
 
@@ -50,7 +52,8 @@ pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};
 pub use pipeline::Pipeline;
 pub use report::{
-    CellSummary, FilterScores, MapCounts, PassTimes, Report, TrackingScores, PAPER_SCORES,
+    BoxScores, BoxStats, CellSummary, FilterScores, MapCounts, ObservableScores, PassTimes, Report,
+    TrackScores, TrackingScores, PAPER_SCORES,
 };
 pub use source::{FrameScan, FrameSource, MemoryFrames, RecordingFrames, SimFrames};
 pub use tracker::{ObjectTracker, TrackedObject};

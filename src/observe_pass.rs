@@ -7,11 +7,14 @@ use cogrid_lidar::classes::SemanticKittiClasses;
 use cogrid_lidar::formats::recording::{SourceInfo, SourceKind};
 use cogrid_lidar::ground::GroundSegmenter;
 use cogrid_lidar::observe::{
-    fuse, fuse_with, FusedObservation, Observation, ObservationLattice, ObserveError, Projector,
-    ScanInput, SensorConfig, SourceId,
+    fuse, fuse_with, FusedObservation, Observation, ObservationGrid, ObservationLattice,
+    ObserveError, Projector, ScanInput, SensorConfig, SourceId,
 };
 use indicatif::ProgressBar;
 use rayon::prelude::*;
+
+use cogrid_track::{collect_evidence, CellEvidence, KnownObject, OrientedBox};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::{FrameSource, HitPriority, PipelineConfig, PipelineError};
 
@@ -24,12 +27,19 @@ pub struct SkippedFrame {
     pub reason: String,
 }
 
-/// One frame's fused observations.
+/// One frame's fused observations, and what the object level reads of its scans.
 pub struct FrameObservation {
     /// Sources fused with [`HitPriority`]: what the map and final grids read.
     pub fused: FusedObservation,
     /// Sources fused conjunctively (conflict kept), for the frames drawn.
     pub conjunctive: Option<FusedObservation>,
+    /// Which sources saw which cells occupied (sorted by lattice cell).
+    pub evidence: Vec<CellEvidence>,
+    /// Returns per labelled instance and source: `(instance id, source index, returns)`;
+    /// empty when the scans carry no instance labels. Scoring only: the tracker never reads it.
+    pub returns: Vec<(u64, usize, u32)>,
+    /// The equipped vehicles' boxes, from their poses and bodies.
+    pub known: Vec<KnownObject>,
 }
 
 /// What pass 1 leaves for the next passes.
@@ -183,5 +193,89 @@ fn observe_one(
     } else {
         None
     };
-    Ok((FrameObservation { fused, conjunctive }, scans.len(), points))
+    let (evidence, returns, known) = if cfg.track.enabled {
+        object_inputs(cfg, frames, &scans, &observations)
+    } else {
+        (Vec::new(), Vec::new(), Vec::new())
+    };
+    Ok((
+        FrameObservation {
+            fused,
+            conjunctive,
+            evidence,
+            returns,
+            known,
+        },
+        scans.len(),
+        points,
+    ))
+}
+
+/// Per-source occupied cells, returns per instance, known boxes.
+type ObjectInputs = (Vec<CellEvidence>, Vec<(u64, usize, u32)>, Vec<KnownObject>);
+
+/// What the object level reads of a frame's scans: per-source occupied
+/// cells, returns per labelled instance (for scoring), and the equipped
+/// vehicles' boxes.
+fn object_inputs(
+    cfg: &PipelineConfig,
+    frames: &dyn FrameSource,
+    scans: &[crate::FrameScan],
+    observations: &[Observation],
+) -> ObjectInputs {
+    let decided: Vec<(usize, std::borrow::Cow<'_, cogrid_grid::CategoricalGrid>)> = observations
+        .iter()
+        .map(|o| {
+            let g = match &o.grid {
+                ObservationGrid::Categorical(g) => std::borrow::Cow::Borrowed(g),
+                ObservationGrid::Dense(g) => {
+                    std::borrow::Cow::Owned(cogrid_grid::decision::decisions(g))
+                }
+            };
+            (o.source.0 as usize, g)
+        })
+        .collect();
+    let evidence = collect_evidence(decided.iter().map(|(s, g)| (*s, g.as_ref())));
+    let mut returns = Vec::new();
+    for s in scans {
+        if s.cloud.instance.len() != s.cloud.len() {
+            continue;
+        }
+        let mut ids: Vec<u16> = s
+            .cloud
+            .instance
+            .iter()
+            .copied()
+            .filter(|&i| i != 0)
+            .collect();
+        ids.sort_unstable();
+        for chunk in ids.chunk_by(|a, b| a == b) {
+            returns.push((chunk[0] as u64, s.source, chunk.len() as u32));
+        }
+    }
+    let mut known = Vec::new();
+    for s in scans {
+        let info = &frames.sources()[s.source];
+        if let Some(fp) = sensor_config(cfg, info).footprint {
+            known.push(KnownObject {
+                key: s.source as u64,
+                obox: footprint_box(&s.pose, &fp),
+            });
+        }
+    }
+    (evidence, returns, known)
+}
+
+/// The box of a vehicle footprint at a sensor pose (sensor → ENU): the
+/// footprint's centre offset is in the sensor frame; heading = the sensor's yaw.
+fn footprint_box(pose: &Isometry3<f64>, fp: &cogrid_lidar::observe::VehicleBox) -> OrientedBox {
+    let c = pose * Point3::new(fp.center_forward as f64, fp.center_left as f64, 0.0);
+    let fwd = pose.rotation * Vector3::x();
+    OrientedBox::new(
+        c.x,
+        c.y,
+        fwd.y.atan2(fwd.x),
+        fp.length as f64,
+        fp.width as f64,
+    )
 }

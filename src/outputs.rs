@@ -118,18 +118,47 @@ impl Outputs {
     }
 
     /// `objects_NNNN.png`: frame `k`'s final grid on the ROI's box (2 pixels
-    /// per cell) with its truth and objects as scored by the gated assignment.
+    /// per cell) with its truth and objects as scored by the gated
+    /// assignment, and the tracks' boxes with their ids.
+    #[allow(clippy::too_many_arguments)]
     pub fn evaluation_picture(
         &self,
         k: usize,
+        time: f64,
         grid: &CategoricalGrid,
         objects: &[Object],
+        tracks: &[cogrid_track::TrackRow],
         truth: &[cogrid_eval::truth::TruthBox],
         ignored: &[cogrid_eval::truth::TruthBox],
         gate: cogrid_eval::Gate,
     ) -> Result<(), PipelineError> {
-        let img = crate::overlay::evaluation_picture(grid, objects, truth, ignored, gate, 2)?;
+        let img = crate::overlay::evaluation_picture(
+            grid,
+            &crate::overlay::Layers {
+                frame: k,
+                time,
+                objects,
+                tracks,
+                truth,
+                ignored,
+            },
+            gate,
+            2,
+        )?;
         save_png(&img, self.dir.join(format!("objects_{k:04}.png")))?;
+        Ok(())
+    }
+
+    /// `tracks.csv`: the object level's rows (see `cogrid_track::write_tracks_csv`).
+    pub fn tracks(
+        &self,
+        tracks: &cogrid_track::Tracks,
+        frames: &dyn FrameSource,
+    ) -> Result<(), PipelineError> {
+        let names: Vec<String> = frames.sources().iter().map(|s| s.name.clone()).collect();
+        write_atomic(&self.dir.join("tracks.csv"), |w| {
+            cogrid_track::write_tracks_csv(w, &tracks.rows, &names)
+        })?;
         Ok(())
     }
 

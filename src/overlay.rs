@@ -1,6 +1,7 @@
 //! The evaluation picture of one frame: its final grid on the ROI's box, with
 //! the truth boxes and the extracted objects drawn on top, coloured by how the
-//! gated assignment scored them (matched, missed, false positive, don't care).
+//! gated assignment scored them (matched, missed, false positive, don't care),
+//! the tracks' oriented boxes with their ids, the frame, its time and a scale bar.
 
 use cogrid_eval::truth::TruthBox;
 use cogrid_eval::{assign, Gate, Object};
@@ -11,29 +12,54 @@ use image::RgbImage;
 use crate::PipelineError;
 
 const MATCHED: [u8; 3] = [0, 0, 0];
-const MISSED: [u8; 3] = [230, 0, 0];
+const MISSED: [u8; 3] = [230, 190, 0];
+const TRACK: [u8; 3] = [130, 0, 200];
 const FALSE_POSITIVE: [u8; 3] = [255, 0, 255];
 const DONT_CARE: [u8; 3] = [128, 128, 128];
 const DETECTED: [u8; 3] = [255, 255, 255];
 
-/// Draws `grid` (`scale` pixels per cell, north up) with `truth` boxes
-/// (outline black when matched, red when missed), `ignored` boxes (grey) and
-/// `objects` (white square when matched, magenta cross when a false positive,
-/// grey square when matched to don't-care truth).
+/// What is drawn over the grid of frame `frame`.
+pub struct Layers<'a> {
+    /// Frame index.
+    pub frame: usize,
+    /// Frame time (s).
+    pub time: f64,
+    /// The frame's clusters.
+    pub objects: &'a [Object],
+    /// The frame's track rows.
+    pub tracks: &'a [cogrid_track::TrackRow],
+    /// Truth scored.
+    pub truth: &'a [TruthBox],
+    /// Don't-care truth.
+    pub ignored: &'a [TruthBox],
+}
+
+/// Draws `grid` (`scale` pixels per cell, north up) with the truth boxes
+/// (outline black when matched, yellow when missed), don't-care boxes (grey),
+/// clusters (white square when matched, magenta cross when a false positive,
+/// grey square when matched to don't-care truth) and tracks (violet oriented
+/// boxes with their ids), the frame and time, and a 10 m scale bar.
 pub fn evaluation_picture(
     grid: &CategoricalGrid,
-    objects: &[Object],
-    truth: &[TruthBox],
-    ignored: &[TruthBox],
+    layers: &Layers<'_>,
     gate: Gate,
     scale: u32,
 ) -> Result<RgbImage, PipelineError> {
+    let Layers {
+        frame,
+        time,
+        objects,
+        tracks,
+        truth,
+        ignored,
+    } = *layers;
     let entries = [
         LegendEntry::new(MATCHED, "TRUTH, MATCHED"),
         LegendEntry::new(MISSED, "TRUTH, MISSED"),
         LegendEntry::new(DONT_CARE, "TRUTH, IGNORED"),
-        LegendEntry::new(DETECTED, "OBJECT, TRUE"),
-        LegendEntry::new(FALSE_POSITIVE, "OBJECT, FALSE"),
+        LegendEntry::new(DETECTED, "CLUSTER, TRUE"),
+        LegendEntry::new(FALSE_POSITIVE, "CLUSTER, FALSE"),
+        LegendEntry::new(TRACK, "TRACK (ID)"),
     ];
     let opts = RenderOptions {
         scale,
@@ -101,6 +127,72 @@ pub fn evaluation_picture(
                 put(&mut img, x + 1.0, y, colour);
             }
         }
+    }
+    let draw_box =
+        |img: &mut RgbImage, x: f64, y: f64, heading: f64, len: f64, wid: f64, colour: [u8; 3]| {
+            let (sn, cs) = heading.sin_cos();
+            let corner = |u: f64, v: f64| {
+                to_px(
+                    x + cs * u * len / 2.0 - sn * v * wid / 2.0,
+                    y + sn * u * len / 2.0 + cs * v * wid / 2.0,
+                )
+            };
+            let c = [
+                corner(1.0, 1.0),
+                corner(-1.0, 1.0),
+                corner(-1.0, -1.0),
+                corner(1.0, -1.0),
+            ];
+            for k in 0..4 {
+                let (p, q) = (c[k], c[(k + 1) % 4]);
+                let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()).ceil() as usize).max(1);
+                for t in 0..=n {
+                    let f = t as f64 / n as f64;
+                    let (px, py) = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
+                    put(img, px, py, colour);
+                }
+            }
+            // the front face's middle: a tick toward the heading
+            let (fx, fy) = corner(1.0, 0.0);
+            let (tx, ty) = corner(1.0 + 2.0 / len.max(0.5), 0.0);
+            for t in 0..=4 {
+                let f = t as f64 / 4.0;
+                put(img, fx + f * (tx - fx), fy + f * (ty - fy), colour);
+            }
+        };
+    for t in tracks {
+        let b = &t.obox;
+        draw_box(&mut img, b.x, b.y, b.heading, b.length, b.width, TRACK);
+        let (px, py) = to_px(b.x, b.y);
+        let label = t.id.to_string();
+        if px >= 0.0 && py >= 0.0 && px < w && py < h {
+            cogrid_grid::render::font::draw_text(
+                &mut img,
+                (px as u32).saturating_add(6),
+                (py as u32).saturating_sub(4),
+                &label,
+                TRACK,
+                1,
+            );
+        }
+    }
+    // Frame, time and a 10 m scale bar, top left.
+    cogrid_grid::render::font::draw_text(
+        &mut img,
+        4,
+        4,
+        &format!("FRAME {frame}  T {time:.1} S"),
+        MATCHED,
+        2,
+    );
+    let bar = 10.0 / g.resolution * s;
+    if bar + 8.0 < w {
+        for x in 0..bar as u32 {
+            for dy in 0..3 {
+                put(&mut img, 4.0 + x as f64, 24.0 + dy as f64, MATCHED);
+            }
+        }
+        cogrid_grid::render::font::draw_text(&mut img, 4, 30, "10 M", MATCHED, 1);
     }
     let r = (2.0 * s).max(3.0);
     for (o, to) in objects.iter().zip(object_to) {

@@ -19,6 +19,8 @@ use crate::observe_pass::{observe_all, FrameObservation, Observed};
 use crate::outputs::Outputs;
 use crate::report::{FilterScores, PassTimes, Report};
 use crate::{FrameSource, ObjectTracker, PipelineConfig, PipelineError, TrackedObject, Truth};
+use cogrid_eval::Visibility;
+use cogrid_track::{FrameInput, Tracker, Tracks};
 
 /// The whole method, configured once, run on any [`FrameSource`].
 ///
@@ -110,27 +112,63 @@ impl Pipeline {
             eps: cfg.eval.dbscan_eps,
             min_points: cfg.eval.dbscan_min_points,
         };
+        let visibility = visibility(&observed, frames);
         let mut filters = Vec::new();
+        let mut object_level = None;
         for (i, mode) in cfg.filter_modes().into_iter().enumerate() {
             let pb = self.bar(n, &format!("final {}", mode_name(mode)));
-            let scores = final_pass(
+            let pass = FinalPass {
                 cfg,
-                mode,
-                &observed,
-                &map,
-                &fusion,
-                &protocol,
+                observed: &observed,
+                map: &map,
+                fusion: &fusion,
+                protocol: &protocol,
                 roi_window,
                 dbscan,
                 truth,
                 frames,
-                if i == 0 { Some(&outputs) } else { None },
-                &pb,
-            )?;
+                visibility: visibility.as_ref(),
+                outputs: if i == 0 { Some(&outputs) } else { None },
+            };
+            let (scores, tracked) = pass.run(mode, &pb)?;
             pb.finish_and_clear();
             filters.push(scores);
+            if tracked.is_some() {
+                object_level = tracked;
+            }
         }
         let final_s = t.elapsed().as_secs_f64();
+
+        // The object level: smoothed tracks, scored, written and drawn.
+        let tracks = match object_level {
+            Some(ol) => {
+                let scored: Vec<usize> = (0..n).filter(|&k| observed.fused[k].is_some()).collect();
+                outputs.tracks(&ol.tracks, frames)?;
+                for p in &ol.pictures {
+                    outputs.evaluation_picture(
+                        p.frame,
+                        frames.frame_time(p.frame),
+                        &p.grid,
+                        &p.objects,
+                        ol.tracks.at(p.frame),
+                        &p.truth,
+                        &p.ignored,
+                        protocol.gate,
+                    )?;
+                }
+                Some(crate::track_scoring::score_tracks(
+                    cfg,
+                    &protocol,
+                    truth,
+                    frames,
+                    &ol.tracks,
+                    visibility.as_ref(),
+                    &scored,
+                    roi_window,
+                )?)
+            }
+            None => None,
+        };
 
         // The background map: pictures, grid file, static objects, cell scores.
         let statics = extract_objects(&map, is_static, dbscan)?;
@@ -181,11 +219,35 @@ impl Pipeline {
             map_cells,
             map_cells_observed,
             filters,
+            tracks,
             config: cfg.clone(),
         };
         outputs.metrics(&report)?;
         Ok(report)
     }
+}
+
+/// Returns on labelled instances per frame (the scans' instance ids), for the
+/// observable-truth protocol; `None` when no scan carries instance labels.
+fn visibility(observed: &Observed, frames: &dyn FrameSource) -> Option<Visibility> {
+    if observed
+        .fused
+        .iter()
+        .flatten()
+        .all(|f| f.returns.is_empty())
+    {
+        return None;
+    }
+    let times = (0..frames.frame_count())
+        .map(|k| frames.frame_time(k))
+        .collect();
+    let mut v = Visibility::new(times);
+    for (k, f) in observed.fused.iter().enumerate() {
+        for &(id, _, n) in f.iter().flat_map(|f| &f.returns) {
+            v.add(k, id, n as u64);
+        }
+    }
+    Some(v)
 }
 
 fn mode_name(m: FilterMode) -> &'static str {
@@ -270,127 +332,206 @@ fn filter_window(
     Ok(Lattice::new(cfg.resolution)?.covering(&e)?)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn final_pass(
-    cfg: &PipelineConfig,
-    mode: FilterMode,
-    observed: &Observed,
-    map: &MapGrid,
-    fusion: &MapFusion,
-    protocol: &Protocol,
+/// What pass 3 reads, for one filter mode after another.
+struct FinalPass<'a, 't> {
+    cfg: &'a PipelineConfig,
+    observed: &'a Observed,
+    map: &'a MapGrid,
+    fusion: &'a MapFusion,
+    protocol: &'a Protocol,
     roi_window: GridGeometry,
     dbscan: Dbscan,
-    truth: Option<&Truth<'_>>,
-    frames: &dyn FrameSource,
-    outputs: Option<&Outputs>,
-    pb: &ProgressBar,
-) -> Result<FilterScores, PipelineError> {
-    let mut scorer = crate::scoring::FrameScorer::new(
-        protocol,
-        truth,
-        frames,
-        cfg.eval.cell_score_every,
-        roi_window,
-    )?;
-    let mut sheet = crate::outputs::Sheet::default();
-    let mut tracker = ObjectTracker::new(protocol.gate);
-    let mut all_objects: Vec<TrackedObject> = Vec::new();
-    let mut per_frame = |k: usize, final_grid: FinalGrid<'_>| -> Result<(), PipelineError> {
-        let objects: Vec<Object> = match &final_grid {
-            FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
-            FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
-            FinalGrid::Decided(_, dynamic) => extract_objects(dynamic, |&d| d, dbscan)?,
+    truth: Option<&'a Truth<'t>>,
+    frames: &'a dyn FrameSource,
+    visibility: Option<&'a Visibility>,
+    /// Set for the configured mode: it writes the outputs and runs the object level.
+    outputs: Option<&'a Outputs>,
+}
+
+/// An evaluation picture waiting for the smoothed tracks.
+struct Picture {
+    frame: usize,
+    grid: CategoricalGrid,
+    objects: Vec<Object>,
+    truth: Vec<cogrid_eval::truth::TruthBox>,
+    ignored: Vec<cogrid_eval::truth::TruthBox>,
+}
+
+/// The object level of the configured mode: its tracks and the pictures to draw with them.
+struct ObjectLevel {
+    tracks: Tracks,
+    pictures: Vec<Picture>,
+}
+
+impl FinalPass<'_, '_> {
+    fn run(
+        &self,
+        mode: FilterMode,
+        pb: &ProgressBar,
+    ) -> Result<(FilterScores, Option<ObjectLevel>), PipelineError> {
+        let FinalPass {
+            cfg,
+            observed,
+            map,
+            fusion,
+            protocol,
+            roi_window,
+            dbscan,
+            truth,
+            frames,
+            visibility,
+            outputs,
+        } = *self;
+        let mut scorer = crate::scoring::FrameScorer::new(
+            protocol,
+            truth,
+            frames,
+            cfg.eval.cell_score_every,
+            roi_window,
+        )?
+        .with_observable(
+            visibility,
+            cfg.eval.observable_min_returns,
+            cfg.track.bridge_max_s,
+        )?;
+        let mut sheet = crate::outputs::Sheet::default();
+        let mut tracker = ObjectTracker::new(protocol.gate);
+        let mut objects_tracker = match (outputs, cfg.track.enabled) {
+            (Some(_), true) => Some(Tracker::new(&cfg.track)?),
+            _ => None,
         };
-        let tracked = tracker.step(k, &objects)?;
-        let cat = final_grid.decided();
-        scorer.add(k, &tracked, &cat)?;
-        if let Some(out) = outputs {
-            all_objects.extend_from_slice(&tracked);
-            if cfg.output.frames.contains(&k) {
-                let ov = Lattice::new(cfg.resolution)?.overlap(cat.geometry(), &roi_window)?;
-                let (truth, ignored) = scorer.truth_of(k).unwrap_or_default();
-                out.evaluation_picture(
-                    k,
-                    &cat.window(ov.in_a)?,
-                    &objects,
-                    &truth,
-                    &ignored,
-                    protocol.gate,
-                )?;
+        let mut pictures = Vec::new();
+        let mut all_objects: Vec<TrackedObject> = Vec::new();
+        let mut per_frame = |k: usize, final_grid: FinalGrid<'_>| -> Result<(), PipelineError> {
+            let objects: Vec<Object> = match &final_grid {
+                FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
+                FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
+                FinalGrid::Decided(_, dynamic) => extract_objects(dynamic, |&d| d, dbscan)?,
+            };
+            let tracked = tracker.step(k, &objects)?;
+            let cat = final_grid.decided();
+            scorer.add(k, &tracked, Some(&cat))?;
+            if let (Some(t), Some(f)) = (objects_tracker.as_mut(), observed.fused[k].as_ref()) {
+                t.step(&FrameInput {
+                    frame: k,
+                    time: frames.frame_time(k),
+                    grid: &cat,
+                    evidence: &f.evidence,
+                    known: &f.known,
+                })?;
             }
-            if let Some(f) = observed.fused[k].as_ref() {
-                out.frame_pictures(
-                    k,
-                    f.conjunctive.as_ref().unwrap_or(&f.fused),
-                    &cat,
-                    &mut sheet,
-                )?;
+            if let Some(out) = outputs {
+                all_objects.extend_from_slice(&tracked);
+                if cfg.output.frames.contains(&k) {
+                    let ov = Lattice::new(cfg.resolution)?.overlap(cat.geometry(), &roi_window)?;
+                    let (truth, ignored) = scorer.truth_of(k).unwrap_or_default();
+                    pictures.push(Picture {
+                        frame: k,
+                        grid: cat.window(ov.in_a)?,
+                        objects: objects.clone(),
+                        truth,
+                        ignored,
+                    });
+                }
+                if let Some(f) = observed.fused[k].as_ref() {
+                    out.frame_pictures(
+                        k,
+                        f.conjunctive.as_ref().unwrap_or(&f.fused),
+                        &cat,
+                        &mut sheet,
+                    )?;
+                }
             }
-        }
-        pb.inc(1);
-        Ok(())
-    };
-    match mode {
-        FilterMode::Off => {
-            let mut buf = Raster::filled(*fusion.geometry(), FocalSet::EMPTY);
-            for (k, f) in observed.fused.iter().enumerate() {
-                let Some(f) = f else { continue };
-                match &f.fused.grid {
-                    ObservationGrid::Categorical(g) => {
-                        fusion.fuse_categorical_into(g, &mut buf)?;
-                        per_frame(k, FinalGrid::Categorical(&buf))?;
-                    }
-                    ObservationGrid::Dense(g) => {
-                        let m = fusion.fuse_mass(g)?;
-                        per_frame(k, FinalGrid::Dense(&m))?;
+            pb.inc(1);
+            Ok(())
+        };
+        match mode {
+            FilterMode::Off => {
+                let mut buf = Raster::filled(*fusion.geometry(), FocalSet::EMPTY);
+                for (k, f) in observed.fused.iter().enumerate() {
+                    let Some(f) = f else { continue };
+                    match &f.fused.grid {
+                        ObservationGrid::Categorical(g) => {
+                            fusion.fuse_categorical_into(g, &mut buf)?;
+                            per_frame(k, FinalGrid::Categorical(&buf))?;
+                        }
+                        ObservationGrid::Dense(g) => {
+                            let m = fusion.fuse_mass(g)?;
+                            per_frame(k, FinalGrid::Dense(&m))?;
+                        }
                     }
                 }
             }
+            FilterMode::Forward | FilterMode::ForwardBackward => {
+                // The filter and its final grids run on the ROI's window of the map.
+                let ov = Lattice::new(cfg.resolution)?.overlap(fusion.geometry(), &roi_window)?;
+                let wmap = map.window(ov.in_a)?;
+                let wfusion = MapFusion::new(&wmap);
+                let window = *wmap.geometry();
+                let params = FilterParams { mode, ..cfg.filter };
+                let vacuous = CategoricalGrid::filled(
+                    GridGeometry {
+                        width: 1,
+                        height: 1,
+                        ..window
+                    },
+                    FocalSet::THETA,
+                );
+                let mut err = None;
+                // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
+                let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
+                let mut dynamic = Raster::filled(window, false);
+                filter_sequence(
+                    window,
+                    &params,
+                    observed.fused.len(),
+                    |k| Ok(ObsRef(observed.fused[k].as_ref(), &vacuous)),
+                    |k, state| {
+                        if observed.fused[k].is_none() {
+                            return Ok(());
+                        }
+                        wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
+                        per_frame(k, FinalGrid::Decided(&decided, &dynamic)).map_err(|e| {
+                            let msg = e.to_string();
+                            err = Some(e);
+                            cogrid_bgmap::BgmapError::Source(msg.into())
+                        })
+                    },
+                )
+                .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
+            }
         }
-        FilterMode::Forward | FilterMode::ForwardBackward => {
-            // The filter and its final grids run on the ROI's window of the map.
-            let ov = Lattice::new(cfg.resolution)?.overlap(fusion.geometry(), &roi_window)?;
-            let wmap = map.window(ov.in_a)?;
-            let wfusion = MapFusion::new(&wmap);
-            let window = *wmap.geometry();
-            let params = FilterParams { mode, ..cfg.filter };
-            let vacuous = CategoricalGrid::filled(
-                GridGeometry {
-                    width: 1,
-                    height: 1,
-                    ..window
-                },
-                FocalSet::THETA,
-            );
-            let mut err = None;
-            // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
-            let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
-            let mut dynamic = Raster::filled(window, false);
-            filter_sequence(
-                window,
-                &params,
-                observed.fused.len(),
-                |k| Ok(ObsRef(observed.fused[k].as_ref(), &vacuous)),
-                |k, state| {
-                    if observed.fused[k].is_none() {
-                        return Ok(());
+        if let Some(out) = outputs {
+            out.contact_sheet(&sheet)?;
+            out.dynamic_objects(&all_objects, frames)?;
+        }
+        let scores = scorer.finish(mode)?;
+        let level = match objects_tracker {
+            Some(t) => Some(ObjectLevel {
+                tracks: t.finish()?,
+                pictures,
+            }),
+            None => {
+                // Without the object level the pictures show the clusters only.
+                if let Some(out) = outputs {
+                    for p in &pictures {
+                        out.evaluation_picture(
+                            p.frame,
+                            frames.frame_time(p.frame),
+                            &p.grid,
+                            &p.objects,
+                            &[],
+                            &p.truth,
+                            &p.ignored,
+                            protocol.gate,
+                        )?;
                     }
-                    wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
-                    per_frame(k, FinalGrid::Decided(&decided, &dynamic)).map_err(|e| {
-                        let msg = e.to_string();
-                        err = Some(e);
-                        cogrid_bgmap::BgmapError::Source(msg.into())
-                    })
-                },
-            )
-            .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
-        }
+                }
+                None
+            }
+        };
+        Ok((scores, level))
     }
-    if let Some(out) = outputs {
-        out.contact_sheet(&sheet)?;
-        out.dynamic_objects(&all_objects, frames)?;
-    }
-    scorer.finish(mode)
 }
 
 /// A final grid: binary, dense, or already decided (with its "mostly dynamic" flags).

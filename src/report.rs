@@ -70,6 +70,73 @@ pub struct FilterScores {
     /// Tracking metrics of the dynamic objects with their track ids
     /// ([`crate::ObjectTracker`]) against the truth's ids.
     pub tracking: Option<TrackingScores>,
+    /// The same objects against observable truth only (truth that some
+    /// source hit within the bridgeable gap; the rest is don't care).
+    /// `None` without instance labels in the scans.
+    pub observable: Option<ObservableScores>,
+}
+
+/// Scores against observable truth.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObservableScores {
+    /// Dynamic objects against observable truth (paper protocol otherwise).
+    pub dynamic_objects: Option<DetectionReport>,
+    /// Truth boxes (summed over frames) left out as not observable.
+    pub truth_not_observable: usize,
+}
+
+/// Scores of the object level: tracked, box-shaped, smoothed objects
+/// (`metrics.json` → `tracks`, shaped like a `filters[]` entry).
+#[derive(Debug, Clone, Serialize)]
+pub struct TrackScores {
+    /// The filter mode whose final grids were tracked.
+    pub mode: FilterMode,
+    /// Frames scored.
+    pub scored_frames: usize,
+    /// Track centres against the truth (paper protocol).
+    pub dynamic_objects: Option<DetectionReport>,
+    /// Tracking metrics with the tracks' ids.
+    pub tracking: Option<TrackingScores>,
+    /// Against observable truth only.
+    pub observable: Option<ObservableScores>,
+    /// Box accuracy against the truth boxes matched by the same assignment.
+    pub boxes: Option<BoxScores>,
+    /// Tracks kept.
+    pub tracks: usize,
+    /// Tracks dropped as too short or too weakly supported.
+    pub dropped_tracks: usize,
+    /// Rows bridged by the smoother through occlusions (`interpolated`).
+    pub bridged_frames: usize,
+}
+
+/// Box accuracy of matched pairs (track row ↔ truth box of size > 0).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct BoxScores {
+    /// Matched pairs with a truth box.
+    pub matched: usize,
+    /// Median centre distance (m).
+    pub centre_error_median_m: Option<f64>,
+    /// Median heading error (degrees, modulo 180°: a box's orientation).
+    pub heading_error_median_deg: Option<f64>,
+    /// Median bird's-eye IoU.
+    pub bev_iou_median: Option<f64>,
+    /// The same three on cars only.
+    pub cars: BoxStats,
+    /// The same three on pedestrians only.
+    pub pedestrians: BoxStats,
+}
+
+/// Medians of one class of matched pairs.
+#[derive(Debug, Clone, Copy, Serialize, Default)]
+pub struct BoxStats {
+    /// Matched pairs of that class.
+    pub matched: usize,
+    /// Median centre distance (m).
+    pub centre_error_median_m: Option<f64>,
+    /// Median heading error (degrees, modulo 180°).
+    pub heading_error_median_deg: Option<f64>,
+    /// Median bird's-eye IoU.
+    pub bev_iou_median: Option<f64>,
 }
 
 /// Tracking metrics of one filter mode (same ROI and gate as the detection scores).
@@ -81,6 +148,8 @@ pub struct TrackingScores {
     pub motp: Option<f64>,
     /// Identity switches.
     pub id_switches: usize,
+    /// Identity switches (the same number, under the name tracker benchmarks use).
+    pub switches: usize,
     /// Fragmentations (tracked → missed → tracked).
     pub fragmentations: usize,
     /// Truth objects tracked in ≥ 80 % of their frames.
@@ -168,6 +237,8 @@ pub struct Report {
     pub map_cells_observed: Option<CellSummary>,
     /// Scores per temporal-filter mode (the configured mode first).
     pub filters: Vec<FilterScores>,
+    /// The object level's scores (tracks above the configured mode's final grids).
+    pub tracks: Option<TrackScores>,
     /// The configuration used.
     pub config: PipelineConfig,
 }
@@ -233,6 +304,36 @@ impl Report {
                 );
             }
         }
+        if let Some(d) = self
+            .tracks
+            .as_ref()
+            .and_then(|t| t.dynamic_objects.as_ref())
+        {
+            let t = &d.total;
+            s += &format!(
+                "  cogrid, dynamic, tracks (smoothed)            {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
+                t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
+            );
+        }
+        let observable: Vec<(String, &DetectionReport)> = self
+            .filters
+            .iter()
+            .filter_map(|fs| {
+                let d = fs.observable.as_ref()?.dynamic_objects.as_ref()?;
+                Some((format!("filter {:?}", fs.mode), d))
+            })
+            .chain(self.tracks.iter().filter_map(|t| {
+                let d = t.observable.as_ref()?.dynamic_objects.as_ref()?;
+                Some(("tracks (smoothed)".to_string(), d))
+            }))
+            .collect();
+        for (name, d) in observable {
+            let t = &d.total;
+            s += &format!(
+                "  observable truth, {:<27} {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
+                name, t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
+            );
+        }
         if let Some(d) = &self.static_objects {
             let t = &d.total;
             s += &format!(
@@ -255,6 +356,36 @@ impl Report {
                     );
                 }
             }
+        }
+        if let Some(t) = self.tracks.as_ref().and_then(|t| t.tracking.as_ref()) {
+            s += &format!(
+                "  cogrid, dynamic, tracks (smoothed)                 {:>6}  {:>6}  {:>6}  {:.3}  {:>6}\n",
+                f(t.mota),
+                f(t.motp),
+                f(t.idf1),
+                t.hota,
+                t.id_switches
+            );
+        }
+        if let Some(tr) = &self.tracks {
+            s += &format!(
+                "\ntracks: {} kept, {} dropped, {} rows bridged",
+                tr.tracks, tr.dropped_tracks, tr.bridged_frames
+            );
+            if let Some(b) = &tr.boxes {
+                let fm = |x: Option<f64>, p: usize| x.map_or("-".into(), |v| format!("{v:.p$}"));
+                s += &format!(
+                    "; boxes ({} matched): centre error {} m, heading error {}°, BEV IoU {} (medians); cars: {} m, {}°, IoU {}",
+                    b.matched,
+                    fm(b.centre_error_median_m, 3),
+                    fm(b.heading_error_median_deg, 2),
+                    fm(b.bev_iou_median, 3),
+                    fm(b.cars.centre_error_median_m, 3),
+                    fm(b.cars.heading_error_median_deg, 2),
+                    fm(b.cars.bev_iou_median, 3),
+                );
+            }
+            s += "\n";
         }
         let cells: Vec<(String, &CellSummary)> = self
             .map_cells

@@ -17,11 +17,11 @@ use cogrid_eval::interpolate::TIME_TOLERANCE;
 use cogrid_eval::truth::TruthBox;
 use cogrid_eval::{
     assign, clear_mot, hota, identity, DetectionAccumulator, Protocol, RoiMode, Tracked,
-    TrackingFrame,
+    TrackingFrame, Visibility,
 };
 use cogrid_grid::{CategoricalGrid, GridGeometry, Lattice, MapGrid, Raster};
 
-use crate::report::{CellSummary, FilterScores, TrackingScores};
+use crate::report::{CellSummary, FilterScores, ObservableScores, TrackingScores};
 use crate::tracker::TrackedObject;
 use crate::truth::{RasterFn, StaticTruth};
 use crate::{FrameSource, PipelineError, Truth};
@@ -45,6 +45,17 @@ pub struct FrameScorer<'p, 't, 'f> {
     cell_frames: usize,
     scored_frames: usize,
     tracking: Vec<TrackingFrame>,
+    observable: Option<Observable<'t>>,
+}
+
+/// The observable-truth protocol of a scorer: truth that no source saw
+/// within ±`window_s` is don't care.
+struct Observable<'v> {
+    visibility: &'v Visibility,
+    min_returns: u64,
+    window_s: f64,
+    detections: DetectionAccumulator,
+    ignored: usize,
 }
 
 impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
@@ -71,7 +82,27 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
             cell_frames: 0,
             scored_frames: 0,
             tracking: Vec::new(),
+            observable: None,
         })
+    }
+
+    /// Also scores against observable truth only (see [`Visibility`]).
+    pub fn with_observable(
+        mut self,
+        visibility: Option<&'t Visibility>,
+        min_returns: u64,
+        window_s: f64,
+    ) -> Result<Self, PipelineError> {
+        if let (Some(v), Some(_)) = (visibility, self.truth) {
+            self.observable = Some(Observable {
+                visibility: v,
+                min_returns,
+                window_s,
+                detections: self.protocol.accumulator()?,
+                ignored: 0,
+            });
+        }
+        Ok(self)
     }
 
     /// The dynamic truth of frame `k` and its don't-care part (see the module doc).
@@ -101,12 +132,12 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         Some(self.dynamic_truth(truth, k))
     }
 
-    /// Adds frame `k`: its dynamic objects and its final grid (decided).
+    /// Adds frame `k`: its dynamic objects and its final grid (decided; `None`: no cell scores).
     pub fn add(
         &mut self,
         k: usize,
         tracked: &[TrackedObject],
-        final_grid: &CategoricalGrid,
+        final_grid: Option<&CategoricalGrid>,
     ) -> Result<(), PipelineError> {
         let (Some(truth), Some((boxes, ignored))) = (self.truth, self.truth_of(k)) else {
             return Ok(());
@@ -116,9 +147,25 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
         let acc = self.detections.as_mut().expect("present with truth");
         self.protocol
             .add_frame_ignoring(acc, k as u64, &objects, &boxes, &ignored)?;
+        if let Some(o) = self.observable.as_mut() {
+            let (seen, unseen): (Vec<TruthBox>, Vec<TruthBox>) = boxes
+                .iter()
+                .cloned()
+                .partition(|b| o.visibility.observable(k, b.id, o.min_returns, o.window_s));
+            o.ignored += unseen.len();
+            let mut dont_care = ignored.clone();
+            dont_care.extend(unseen);
+            self.protocol.add_frame_ignoring(
+                &mut o.detections,
+                k as u64,
+                &objects,
+                &seen,
+                &dont_care,
+            )?;
+        }
         self.tracking
             .push(self.tracking_frame(k, tracked, &boxes, &ignored)?);
-        if let Some(raster) = &truth.raster {
+        if let (Some(raster), Some(final_grid)) = (&truth.raster, final_grid) {
             if self.cell_every > 0 && k.is_multiple_of(self.cell_every) {
                 let ov = Lattice::new(self.cell_window.resolution)?
                     .overlap(final_grid.geometry(), &self.cell_window)?;
@@ -183,6 +230,7 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
                 mota: m.mota,
                 motp: m.motp,
                 id_switches: m.num_switches,
+                switches: m.num_switches,
                 fragmentations: m.num_fragmentations,
                 mostly_tracked: m.mostly_tracked,
                 mostly_lost: m.mostly_lost,
@@ -192,9 +240,14 @@ impl<'p, 't, 'f> FrameScorer<'p, 't, 'f> {
                 ass_a: h.ass_a,
             })
         };
+        let observable = self.observable.map(|o| ObservableScores {
+            dynamic_objects: Some(o.detections.finish()),
+            truth_not_observable: o.ignored,
+        });
         Ok(FilterScores {
             tracking,
             mode,
+            observable,
             scored_frames: self.scored_frames,
             dynamic_objects: self.detections.map(|a| a.finish()),
             cells: (self.cell_frames > 0)

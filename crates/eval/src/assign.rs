@@ -160,6 +160,43 @@ pub fn assign(
     ))
 }
 
+/// Gated assignment on any cost: `cost(i, j)` is `Some(c)` (finite, `≥ 0`) for
+/// an allowed pair of row `i` and column `j`, `None` for a forbidden one.
+/// Among the matchings of allowed pairs only, the one with the most pairs is
+/// chosen, then the one with the smallest total cost (as [`assign`], which is
+/// this with Euclidean distance and a gate). Returns `(row, column)` pairs
+/// sorted by row; a non-finite or negative cost is an error.
+///
+/// ```
+/// use cogrid_eval::assign_costs;
+/// // Two tracks, two measurements; the cross pairs are cheaper in sum.
+/// let c = [[1.0, 0.5], [0.4, 3.0]];
+/// let pairs = assign_costs(2, 2, |i, j| Some(c[i][j])).unwrap();
+/// assert_eq!(pairs, vec![(0, 1), (1, 0)]);
+/// // Forbidding (0, 1): the most pairs come first, so (0, 0) and (1, 1), dearer in sum.
+/// let pairs = assign_costs(2, 2, |i, j| ((i, j) != (0, 1)).then_some(c[i][j])).unwrap();
+/// assert_eq!(pairs, vec![(0, 0), (1, 1)]);
+/// ```
+pub fn assign_costs(
+    rows: usize,
+    cols: usize,
+    cost: impl Fn(usize, usize) -> Option<f64>,
+) -> Result<Vec<(usize, usize)>, EvalError> {
+    for i in 0..rows {
+        for j in 0..cols {
+            if let Some(c) = cost(i, j) {
+                if !(c.is_finite() && c >= 0.0) {
+                    return Err(EvalError::param(
+                        "cost",
+                        format!("cost({i}, {j}) = {c} (must be finite and ≥ 0)"),
+                    ));
+                }
+            }
+        }
+    }
+    gated_matching(rows, cols, cost)
+}
+
 pub(crate) fn assignment_from_pairs(
     n_truth: usize,
     n_det: usize,

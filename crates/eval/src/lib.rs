@@ -11,6 +11,7 @@
 //! - Where ids exist: [`clear_mot()`] (py-motmetrics conventions),
 //!   [`identity()`] (IDF1) and [`hota()`] (TrackEval's HOTA).
 //! - [`cells`] scores grids cell by cell against a truth raster.
+//! - [`Visibility`] records the returns on truth objects, for the observable-truth protocol.
 //!
 //! Units: metres, ENU, right-handed; headings in radians from +x.
 #![deny(missing_docs)]
@@ -29,8 +30,9 @@ mod protocol;
 mod roi;
 mod tracking;
 pub mod truth;
+mod visibility;
 
-pub use assign::{assign, distance, Assignment, Gate, Match};
+pub use assign::{assign, assign_costs, distance, Assignment, Gate, Match};
 pub use clear_mot::{clear_mot, ClearMot};
 pub use dbscan::{CellLabel, Clustering, Dbscan, EPS_RELATIVE_TOLERANCE, MAX_RADIUS_CELLS};
 pub use detection_metrics::{
@@ -45,3 +47,4 @@ pub use objects::{
 pub use protocol::Protocol;
 pub use roi::{Roi, RoiMode, BOUNDARY_TOLERANCE};
 pub use tracking::{Tracked, TrackingFrame};
+pub use visibility::Visibility;

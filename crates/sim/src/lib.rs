@@ -10,7 +10,8 @@
 //! A [`Simulator`] streams frames on demand ([`Simulator::simulate_frame`]):
 //! one ray per beam and azimuth step, range noise, dropouts, SemanticKITTI
 //! labels and instance ids per point, noisy GNSS/INS poses next to the true
-//! ones, and the frame's truth (road-user boxes). [`write_recording`] writes the
+//! ones, and the frame's truth (road-user boxes, and per object and source the
+//! number of returns it got). [`write_recording`] writes the
 //! on-disk layout real data uses (see the crate README), read back by
 //! `cogrid_lidar::formats::recording::Recording`.
 //!
@@ -58,10 +59,10 @@ pub use scenario::{
 };
 pub use simulator::{default_max_range, SimFrame, SimScan, Simulator, SourceId};
 pub use trajectory::{Path, Plan, Stop, UserState, MOVING_SPEED};
-pub use truth::{code, FrameTruth, StaticObject, TruthBox};
+pub use truth::{code, FrameTruth, ObjectReturns, StaticObject, TruthBox};
 pub use write::{
-    read_boxes_csv, read_roi_json, read_static_objects_csv, write_recording, write_truth,
-    WriteSummary, BOXES_HEADER, STATIC_HEADER,
+    read_boxes_csv, read_returns_csv, read_roi_json, read_static_objects_csv, write_recording,
+    write_truth, ReturnsRow, WriteSummary, BOXES_HEADER, RETURNS_HEADER, STATIC_HEADER,
 };
 
 pub use cogrid_lidar::formats::recording::{SourceInfo, SourceKind, VehicleBody};

@@ -257,13 +257,17 @@ impl Simulator {
         )
     }
 
-    /// The truth of frame `k` (cheap: no ray casting).
+    /// The truth of frame `k` (cheap: no ray casting): the road-user boxes.
+    ///
+    /// Its [`FrameTruth::returns`] is **empty**: the per-object return counts
+    /// need the scans, so only `simulate_frame(k).truth` has them.
     pub fn truth(&self, k: usize) -> FrameTruth {
         let time = self.frame_time(k);
         FrameTruth {
             frame: k,
             time,
             boxes: self.world.boxes_at(time),
+            returns: Vec::new(),
         }
     }
 
@@ -322,7 +326,9 @@ impl Simulator {
     }
 
     /// Simulates frame `k`: one scan per source (computed in parallel; the
-    /// result does not depend on the thread count) and the frame's truth.
+    /// result does not depend on the thread count) and the frame's truth, with
+    /// [`FrameTruth::returns`] counted from the scans (returns per instance id
+    /// and source).
     pub fn simulate_frame(&self, k: usize) -> SimFrame {
         let time = self.frame_time(k);
         let prims = self.primitives_at(time);
@@ -400,6 +406,8 @@ impl Simulator {
         for (&(s, _), part) in tasks.iter().zip(parts) {
             append(&mut clouds[s], part);
         }
+        let mut truth = self.truth(k);
+        truth.returns = FrameTruth::count_returns(clouds.iter().map(|c| &c.instance[..]));
         let scans = clouds
             .into_iter()
             .enumerate()
@@ -414,7 +422,7 @@ impl Simulator {
             index: k,
             time,
             scans,
-            truth: self.truth(k),
+            truth,
         }
     }
 

@@ -1,5 +1,6 @@
-//! Ground truth: road-user boxes per frame, static objects with their presence
-//! intervals, and a per-cell truth raster on any lattice.
+//! Ground truth: road-user boxes per frame, per-object return counts of each
+//! source (visibility), static objects with their presence intervals, and a
+//! per-cell truth raster on any lattice.
 
 use crate::shapes::Shape;
 use crate::world::World;
@@ -40,8 +41,20 @@ pub struct TruthBox {
     pub moving: bool,
 }
 
+/// How many returns one source got on one truth object in one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ObjectReturns {
+    /// Instance id of the object: a road user (equipped vehicles included,
+    /// the [`TruthBox::id`]) or a parked car (the [`StaticObject::id`]).
+    pub id: u32,
+    /// The source: index in [`Simulator::sources`](crate::Simulator::sources).
+    pub source: usize,
+    /// Points of that source's scan with this instance id (> 0).
+    pub returns: u32,
+}
+
 /// The truth of one frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FrameTruth {
     /// Frame index.
     pub frame: usize,
@@ -49,6 +62,57 @@ pub struct FrameTruth {
     pub time: f64,
     /// Every road user present (equipped vehicles included).
     pub boxes: Vec<TruthBox>,
+    /// Visibility: per object (road users, equipped vehicles included, and
+    /// parked cars) and source, the number of returns of that source's scan on
+    /// it, sorted by `(id, source)`; only nonzero counts, so an object no
+    /// sensor sees has no entry.
+    ///
+    /// Filled by [`Simulator::simulate_frame`](crate::Simulator::simulate_frame)
+    /// (`simulate_frame(k).truth.returns`) from the clouds it casts; **empty** in
+    /// the cheap [`Simulator::truth`](crate::Simulator::truth) and
+    /// [`Simulator::keyframes`](crate::Simulator::keyframes) (no ray casting) and
+    /// in [`read_boxes_csv`](crate::read_boxes_csv) (see
+    /// [`read_returns_csv`](crate::read_returns_csv) for `truth/returns.csv`).
+    pub returns: Vec<ObjectReturns>,
+}
+
+impl FrameTruth {
+    /// Counts the returns per instance id (0 excluded) of each source's cloud:
+    /// `instances[s]` is the `instance` column of source `s`'s scan. The result
+    /// is sorted by `(id, source)` with only nonzero counts.
+    pub fn count_returns<'a>(instances: impl IntoIterator<Item = &'a [u16]>) -> Vec<ObjectReturns> {
+        // Dense per-source histograms over the 16-bit ids, then (id, source) order.
+        let mut hist: Vec<Vec<u32>> = Vec::new();
+        for inst in instances {
+            let mut h = vec![0u32; 1 << 16];
+            for &i in inst {
+                h[i as usize] += 1;
+            }
+            hist.push(h);
+        }
+        let mut out = Vec::new();
+        for id in 1..1usize << 16 {
+            for (source, h) in hist.iter().enumerate() {
+                if h[id] > 0 {
+                    out.push(ObjectReturns {
+                        id: id as u32,
+                        source,
+                        returns: h[id],
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Total returns of object `id` over all sources (0 if no sensor sees it).
+    pub fn returns_of(&self, id: u32) -> u32 {
+        self.returns
+            .iter()
+            .filter(|r| r.id == id)
+            .map(|r| r.returns)
+            .sum()
+    }
 }
 
 /// A static object (parked car) and when it is there.

@@ -6,8 +6,10 @@
 //! every frame), `keyframes.csv` (same columns, every `keyframe_every` frames and the last),
 //! `roi.json` (`{"polygon": [[x, y], ...]}`), `static_objects.csv`
 //! (`id,class,x,y,heading,length,width,present_from,present_to`), and
-//! `scenario.toml` (the scenario that made it). Numbers are printed in the
-//! shortest form that reads back to the same `f64`.
+//! `scenario.toml` (the scenario that made it), and, from [`write_recording`]
+//! only (it needs the scans), `returns.csv` (`frame,time,id,source,returns`:
+//! per frame, object and source the number of returns, nonzero only).
+//! Numbers are printed in the shortest form that reads back to the same `f64`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,6 +21,8 @@ use crate::{SimError, Simulator};
 
 /// Header of `boxes.csv` and `keyframes.csv`.
 pub const BOXES_HEADER: &str = "frame,time,id,class,x,y,heading,length,width,moving";
+/// Header of `returns.csv`.
+pub const RETURNS_HEADER: &str = "frame,time,id,source,returns";
 /// Header of `static_objects.csv`.
 pub const STATIC_HEADER: &str = "id,class,x,y,heading,length,width,present_from,present_to";
 
@@ -35,7 +39,26 @@ pub struct WriteSummary {
     pub bytes: u64,
 }
 
-/// Simulates every frame and writes the recording and its truth under `dir`.
+/// One row of `truth/returns.csv`: source `source` got `returns` points on
+/// object `id` (road user or parked car) at frame `frame`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReturnsRow {
+    /// Frame index.
+    pub frame: u64,
+    /// Time (s).
+    pub time: f64,
+    /// Instance id of the object (truth box or static object id).
+    pub id: u32,
+    /// Source name (its folder name).
+    pub source: String,
+    /// Number of returns (> 0 when written by [`write_recording`]).
+    pub returns: u32,
+}
+
+/// Simulates every frame and writes the recording and its truth under `dir`:
+/// the truth folder of [`write_truth`] plus `truth/returns.csv`
+/// ([`RETURNS_HEADER`]), the per-object return counts of every frame
+/// ([`FrameTruth::returns`], sources by name).
 ///
 /// ```
 /// use cogrid_sim::{write_recording, Scenario, Simulator};
@@ -51,6 +74,8 @@ pub struct WriteSummary {
 /// assert_eq!(rec.sources().len(), 4);
 /// assert_eq!(rec.sources()[0].scan_count(), 2);
 /// assert!(dir.join("truth/boxes.csv").is_file());
+/// let returns = cogrid_sim::read_returns_csv(dir.join("truth/returns.csv")).unwrap();
+/// assert!(returns.iter().all(|r| r.returns > 0 && r.frame < 2));
 /// std::fs::remove_dir_all(&dir).unwrap();
 /// ```
 pub fn write_recording(sim: &Simulator, dir: impl AsRef<Path>) -> Result<WriteSummary, SimError> {
@@ -61,9 +86,18 @@ pub fn write_recording(sim: &Simulator, dir: impl AsRef<Path>) -> Result<WriteSu
         .into_iter()
         .map(|info| w.add_source(info))
         .collect::<Result<Vec<_>, _>>()?;
+    let names: Vec<String> = sim.sources().into_iter().map(|s| s.name).collect();
+    let mut returns = format!("{RETURNS_HEADER}\n");
     let mut summary = WriteSummary::default();
     for k in 0..sim.frame_count() {
         let f = sim.simulate_frame(k);
+        for r in &f.truth.returns {
+            let _ = writeln!(
+                returns,
+                "{},{},{},{},{}",
+                f.index, f.time, r.id, names[r.source], r.returns
+            );
+        }
         for scan in &f.scans {
             writers[scan.source.0].write_scan(&scan.cloud, &scan.pose, f.time)?;
             summary.points += scan.cloud.len() as u64;
@@ -76,6 +110,7 @@ pub fn write_recording(sim: &Simulator, dir: impl AsRef<Path>) -> Result<WriteSu
         sw.finish()?;
     }
     write_truth(sim, dir.join("truth"))?;
+    write_file(dir.join("truth").join("returns.csv"), &returns)?;
     Ok(summary)
 }
 
@@ -94,7 +129,8 @@ fn box_rows(out: &mut String, t: &FrameTruth) {
 }
 
 /// Writes the truth folder (`boxes.csv`, `keyframes.csv`, `roi.json`,
-/// `static_objects.csv`, `scenario.toml`); no ray casting involved.
+/// `static_objects.csv`, `scenario.toml`); no ray casting involved, so no
+/// `returns.csv` (only [`write_recording`] writes it).
 pub fn write_truth(sim: &Simulator, dir: impl AsRef<Path>) -> Result<(), SimError> {
     let dir = dir.as_ref();
     std::fs::create_dir_all(dir).map_err(|e| SimError::io(dir, e))?;
@@ -189,10 +225,34 @@ pub fn read_boxes_csv(path: impl AsRef<Path>) -> Result<Vec<FrameTruth>, SimErro
                 frame,
                 time,
                 boxes: vec![b],
+                returns: Vec::new(),
             }),
         }
     }
     Ok(out)
+}
+
+/// Reads `returns.csv` (rows in file order).
+pub fn read_returns_csv(path: impl AsRef<Path>) -> Result<Vec<ReturnsRow>, SimError> {
+    let path = path.as_ref();
+    csv_rows(path, RETURNS_HEADER)?
+        .into_iter()
+        .map(|(line, f)| {
+            if f[3].is_empty() {
+                return Err(SimError::malformed(
+                    path,
+                    format!("line {line}: empty source name"),
+                ));
+            }
+            Ok(ReturnsRow {
+                frame: num(path, line, &f[0])?,
+                time: num(path, line, &f[1])?,
+                id: num(path, line, &f[2])?,
+                source: f[3].clone(),
+                returns: num(path, line, &f[4])?,
+            })
+        })
+        .collect()
 }
 
 /// Reads `static_objects.csv`.

@@ -54,7 +54,12 @@ fn another_seed_gives_other_noise_but_the_same_truth() {
     other.seed += 1;
     let f1 = Simulator::new(&sc).unwrap().simulate_frame(0);
     let f2 = Simulator::new(&other).unwrap().simulate_frame(0);
-    assert_eq!(f1.truth, f2.truth);
+    // The boxes are the same; the return counts follow the noise (dropouts).
+    assert_eq!(f1.truth.boxes, f2.truth.boxes);
+    assert_eq!(
+        (f1.truth.frame, f1.truth.time),
+        (f2.truth.frame, f2.truth.time)
+    );
     assert_ne!(f1.scans[0].cloud.xyz, f2.scans[0].cloud.xyz);
     assert_eq!(f1.scans[0].true_pose, f2.scans[0].true_pose);
     assert_ne!(f1.scans[0].pose, f2.scans[0].pose);

@@ -5,7 +5,8 @@ mod common;
 
 use cogrid_lidar::formats::recording::Recording;
 use cogrid_sim::{
-    read_boxes_csv, read_roi_json, read_static_objects_csv, write_recording, Scenario, Simulator,
+    read_boxes_csv, read_returns_csv, read_roi_json, read_static_objects_csv, write_recording,
+    ReturnsRow, Scenario, Simulator,
 };
 
 #[test]
@@ -18,8 +19,17 @@ fn written_recording_reads_back_to_the_same_frames() {
     let rec = Recording::open(&dir).unwrap();
     let infos = sim.sources();
     assert_eq!(rec.sources().len(), infos.len());
+    let mut returns = Vec::new();
     for k in 0..3 {
         let f = sim.simulate_frame(k);
+        assert!(!f.truth.returns.is_empty());
+        returns.extend(f.truth.returns.iter().map(|r| ReturnsRow {
+            frame: k as u64,
+            time: f.time,
+            id: r.id,
+            source: infos[r.source].name.clone(),
+            returns: r.returns,
+        }));
         for scan in &f.scans {
             let info = &infos[scan.source.0];
             let src = rec.source(&info.name).unwrap();
@@ -50,6 +60,9 @@ fn written_recording_reads_back_to_the_same_frames() {
     assert_eq!(read_roi_json(t.join("roi.json")).unwrap(), sim.roi());
     let text = std::fs::read_to_string(t.join("scenario.toml")).unwrap();
     assert_eq!(&Scenario::from_toml_str(&text).unwrap(), sim.scenario());
+    assert_eq!(read_returns_csv(t.join("returns.csv")).unwrap(), returns);
+    let head = std::fs::read_to_string(t.join("returns.csv")).unwrap();
+    assert!(head.starts_with("frame,time,id,source,returns\n"));
     let head = std::fs::read_to_string(t.join("boxes.csv")).unwrap();
     assert!(head.starts_with("frame,time,id,class,x,y,heading,length,width,moving\n"));
     std::fs::remove_dir_all(&dir).unwrap();
@@ -77,5 +90,17 @@ fn malformed_truth_files_are_typed_errors() {
         }
         other => panic!("{other:?}"),
     }
+    let r = dir.join("returns.csv");
+    std::fs::write(&r, "frame,time,id,source,returns\n0,0,3,vehicle1,-2\n").unwrap();
+    assert!(matches!(
+        read_returns_csv(&r),
+        Err(cogrid_sim::SimError::Malformed { what, .. }) if what.contains("line 2")
+    ));
+    std::fs::write(&r, "frame,time,id,source\n").unwrap();
+    assert!(read_returns_csv(&r).is_err());
+    assert!(matches!(
+        read_returns_csv(dir.join("missing.csv")),
+        Err(cogrid_sim::SimError::Io { .. })
+    ));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,0 +1,242 @@
+//! Measurements of one frame: the dynamic cells of the final grid, clustered,
+//! split where the tracks' predictions or the shape say that a cluster holds
+//! several objects, and fitted with oriented boxes. A measurement also knows
+//! which of its faces were seen (free space right outside them), so that a
+//! one-sided view can be grown to a track's size from its visible side.
+
+use cogrid_dst_core::FocalSet;
+use cogrid_eval::Dbscan;
+use cogrid_grid::{CategoricalGrid, GridGeometry};
+
+use crate::boxfit::{fit_box, BoxFitParams};
+use crate::input::lattice_cell;
+use crate::{FrameInput, OrientedBox, TrackError};
+
+/// Faces of a box in its own frame: front (+u), back (−u), left (+v), right (−v).
+pub(crate) const FRONT: usize = 0;
+pub(crate) const BACK: usize = 1;
+pub(crate) const LEFT: usize = 2;
+pub(crate) const RIGHT: usize = 3;
+
+/// One candidate object of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// Centres of its cells (ENU m).
+    pub cells: Vec<[f64; 2]>,
+    /// The box fitted to the cells.
+    pub fit: OrientedBox,
+    /// Per face of `fit` (front, back, left, right): the fraction of the cells
+    /// just outside it that are free in the final grid (seen empty).
+    pub free: [f64; 4],
+    /// Bit mask of the sources that saw its cells occupied.
+    pub sources: u32,
+    /// Occupied observations of its cells, summed over sources.
+    pub hits: u32,
+}
+
+/// A measurement's box seen in a track's frame and grown to the track's size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Anchored {
+    /// The centre of the grown box (ENU m).
+    pub centre: [f64; 2],
+    /// The fitted extents along the track's heading and across it (m).
+    pub dims: [f64; 2],
+    /// The fitted axis nearest to the track's heading (rad).
+    pub axis: f64,
+    /// How much was added (m) along and across: unseen extent.
+    pub grown: [f64; 2],
+    /// Free fractions of the faces in the track's frame (front, back, left, right).
+    pub free: [f64; 4],
+}
+
+/// Wraps an angle to (−π, π].
+pub(crate) fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let mut r = a.rem_euclid(t);
+    if r > std::f64::consts::PI {
+        r -= t;
+    }
+    r
+}
+
+impl Measurement {
+    /// Builds a measurement from cell centres; `None` without a cell.
+    pub(crate) fn new(cells: Vec<[f64; 2]>, input: &FrameInput<'_>) -> Option<Measurement> {
+        let fit = fit_box(&cells, 0.0, &BoxFitParams::default())?.obox;
+        let g = input.grid.geometry();
+        let free = free_faces(&fit, input.grid);
+        let (mut sources, mut hits) = (0u32, 0u32);
+        if !input.evidence.is_empty() {
+            for c in &cells {
+                if let Some((col, row)) = g.cell_of(c[0], c[1]) {
+                    if let Some(e) = input.evidence_at(lattice_cell(g, col, row)) {
+                        sources |= e.sources;
+                        hits = hits.saturating_add(e.hits);
+                    }
+                }
+            }
+        }
+        Some(Measurement {
+            cells,
+            fit,
+            free,
+            sources,
+            hits,
+        })
+    }
+
+    /// The box in the frame of a track heading `heading`, grown to `size`
+    /// (`[length, width]`) away from the faces seen.
+    pub(crate) fn anchor(&self, heading: f64, size: [f64; 2]) -> Anchored {
+        let f = &self.fit;
+        let h = f.heading;
+        // The fitted axis nearest to the heading (mod π), then its sign.
+        let d0 = wrap(heading - h).abs();
+        let d0 = d0.min(std::f64::consts::PI - d0);
+        let (mut axis, mut dims, mut free) = if d0 <= std::f64::consts::FRAC_PI_4 {
+            (h, [f.length, f.width], self.free)
+        } else {
+            let fr = self.free;
+            (
+                h + std::f64::consts::FRAC_PI_2,
+                [f.width, f.length],
+                [fr[LEFT], fr[RIGHT], fr[BACK], fr[FRONT]],
+            )
+        };
+        if wrap(heading - axis).cos() < 0.0 {
+            axis += std::f64::consts::PI;
+            free = [free[BACK], free[FRONT], free[RIGHT], free[LEFT]];
+        }
+        dims = [dims[0].max(0.0), dims[1].max(0.0)];
+        let mut shift = [0.0; 2];
+        let mut grown = [0.0; 2];
+        for k in 0..2 {
+            let g = (size[k] - dims[k]).max(0.0);
+            grown[k] = g;
+            let (plus, minus) = (free[2 * k], free[2 * k + 1]);
+            // Grow away from the face seen: its free space fixes it.
+            let at_plus = if minus > plus + 0.25 {
+                g
+            } else if plus > minus + 0.25 {
+                0.0
+            } else {
+                g / 2.0
+            };
+            shift[k] = at_plus - g / 2.0;
+        }
+        let (s, c) = axis.sin_cos();
+        Anchored {
+            centre: [
+                f.x + c * shift[0] - s * shift[1],
+                f.y + s * shift[0] + c * shift[1],
+            ],
+            dims,
+            axis: wrap(axis),
+            grown,
+            free,
+        }
+    }
+}
+
+/// The fraction of free cells just outside each face of `b` (front, back, left, right).
+pub(crate) fn free_faces(b: &OrientedBox, grid: &CategoricalGrid) -> [f64; 4] {
+    let g = grid.geometry();
+    let r = g.resolution;
+    let (hl, hw) = (b.length / 2.0, b.width / 2.0);
+    let out = r * 1.5;
+    let mut res = [0.0; 4];
+    // (face, normal offset along u, along v, half length of the face, face along u?)
+    let faces = [
+        (FRONT, hl + out, 0.0, hw, false),
+        (BACK, -hl - out, 0.0, hw, false),
+        (LEFT, 0.0, hw + out, hl, true),
+        (RIGHT, 0.0, -hw - out, hl, true),
+    ];
+    for (face, u0, v0, half, along_u) in faces {
+        let n = ((2.0 * half / r).ceil() as usize).max(1);
+        let (mut free, mut seen) = (0usize, 0usize);
+        for i in 0..n {
+            let t = if n == 1 {
+                0.0
+            } else {
+                -half + 2.0 * half * i as f64 / (n - 1) as f64
+            };
+            let (u, v) = if along_u { (u0 + t, v0) } else { (u0, v0 + t) };
+            let p = b.from_local(u, v);
+            if let Some((col, row)) = g.cell_of(p[0], p[1]) {
+                seen += 1;
+                if grid[(col, row)] == FocalSet::F {
+                    free += 1;
+                }
+            }
+        }
+        res[face] = if seen == 0 {
+            0.0
+        } else {
+            free as f64 / seen as f64
+        };
+    }
+    res
+}
+
+/// The D cells of `grid` as `(col, row)`, row-major.
+pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
+    let mut cells = Vec::new();
+    for (row, values) in grid.rows().enumerate() {
+        for (col, v) in values.iter().enumerate() {
+            if *v == FocalSet::D {
+                cells.push((col, row));
+            }
+        }
+    }
+    cells
+}
+
+/// Clusters of `cells` (DBSCAN), as lists of indices into `cells`; noise is dropped.
+pub(crate) fn clusters(
+    geometry: &GridGeometry,
+    cells: &[(usize, usize)],
+    dbscan: Dbscan,
+) -> Result<Vec<Vec<usize>>, TrackError> {
+    if cells.is_empty() {
+        return Ok(Vec::new());
+    }
+    let c = dbscan.cluster(geometry, cells)?;
+    // `Clustering` keeps the unique cells in row-major order, as `cells` is given.
+    let members = c.members();
+    let order = c.cells();
+    let mut index = std::collections::HashMap::with_capacity(cells.len());
+    for (i, cell) in cells.iter().enumerate() {
+        index.insert(*cell, i);
+    }
+    Ok(members
+        .into_iter()
+        .map(|m| m.into_iter().map(|i| index[&order[i]]).collect())
+        .collect())
+}
+
+/// Splits `points` into `k` groups along the axis of heading `axis`, at the
+/// `k − 1` widest gaps between consecutive projections; groups keep their order.
+pub(crate) fn split_along(points: &[[f64; 2]], axis: f64, k: usize) -> Vec<Vec<[f64; 2]>> {
+    if k <= 1 || points.len() < k {
+        return vec![points.to_vec()];
+    }
+    let (s, c) = axis.sin_cos();
+    let mut proj: Vec<(f64, [f64; 2])> = points.iter().map(|p| (c * p[0] + s * p[1], *p)).collect();
+    proj.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut gaps: Vec<(f64, usize)> = proj
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| (w[1].0 - w[0].0, i + 1))
+        .collect();
+    gaps.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let mut cuts: Vec<usize> = gaps.iter().take(k - 1).map(|g| g.1).collect();
+    cuts.sort_unstable();
+    let mut out = Vec::with_capacity(k);
+    let mut start = 0;
+    for cut in cuts.into_iter().chain(std::iter::once(proj.len())) {
+        out.push(proj[start..cut].iter().map(|p| p.1).collect());
+        start = cut;
+    }
+    out
+}
