@@ -613,9 +613,10 @@ fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
 /// Fits an oriented rectangle to 2-D points (e.g. occupied cell centres) by
 /// the L-shape search of Zhang et al. (2017): every heading in [0°, 90°) by
 /// `angle_step_deg` is scored by `params.criterion`, the best one is refined
-/// locally (steps of step/10 within ±step), then polished by orthogonal least squares (points assigned to their
-/// nearest face; `params.polish_iterations`), and the rectangle enclosing all
-/// points on those axes is padded by `pad` (m, ≥ 0) on every side.
+/// locally (steps of step/10 within ±step), then polished by orthogonal least
+/// squares (points assigned to their nearest face;
+/// `params.polish_iterations`), and the rectangle enclosing all points on
+/// those axes is padded by `pad` (m, ≥ 0) on every side.
 ///
 /// One point (or all identical) gives a square of side 2·`pad`; collinear
 /// points give width 2·`pad` along their line. Returns `None` for no point,

@@ -32,6 +32,9 @@ pub struct Measurement {
     pub sources: u32,
     /// Occupied observations of its cells, summed over sources.
     pub hits: u32,
+    /// The fraction of its cells next to (8-neighbourhood) a static-scene cell
+    /// of the final grid (occupied, not only dynamic): glued to the static scene.
+    pub touch: f64,
 }
 
 /// A measurement's box seen in a track's frame and grown to the track's size.
@@ -65,6 +68,7 @@ impl Measurement {
         let fit = fit_box(&cells, 0.0, &BoxFitParams::default())?.obox;
         let g = input.grid.geometry();
         let free = free_faces(&fit, input.grid);
+        let touch = touching(&cells, input.grid);
         let (mut sources, mut hits) = (0u32, 0u32);
         if !input.evidence.is_empty() {
             for c in &cells {
@@ -82,6 +86,7 @@ impl Measurement {
             free,
             sources,
             hits,
+            touch,
         })
     }
 
@@ -177,6 +182,34 @@ pub(crate) fn free_faces(b: &OrientedBox, grid: &CategoricalGrid) -> [f64; 4] {
         };
     }
     res
+}
+
+/// The fraction of `cells` with a static-scene cell among their eight
+/// neighbours: occupied (inside O = {I, S, D}) but not only dynamic (I, S,
+/// M = {S, D}, {I, S}, O).
+pub(crate) fn touching(cells: &[[f64; 2]], grid: &CategoricalGrid) -> f64 {
+    let g = grid.geometry();
+    if cells.is_empty() {
+        return 0.0;
+    }
+    let glued = cells
+        .iter()
+        .filter(|c| {
+            let Some((col, row)) = g.cell_of(c[0], c[1]) else {
+                return false;
+            };
+            (-1i64..=1).any(|dr| {
+                (-1i64..=1).any(|dc| {
+                    let (cc, rr) = (col as i64 + dc, row as i64 + dr);
+                    cc >= 0 && rr >= 0 && (cc as usize) < g.width && (rr as usize) < g.height && {
+                        let s = grid[(cc as usize, rr as usize)];
+                        !s.is_empty() && FocalSet::O.contains(s) && s != FocalSet::D
+                    }
+                })
+            })
+        })
+        .count();
+    glued as f64 / cells.len() as f64
 }
 
 /// The D cells of `grid` as `(col, row)`, row-major.

@@ -11,7 +11,7 @@ use crate::OrientedBox;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ObjectClass {
-    /// Cars, vans, trucks: wider than 1.3 m or longer than 2.8 m.
+    /// Cars, vans, trucks: wider than 1.3 m across the heading or longer than 2.8 m along it.
     Vehicle,
     /// Bicycles and motorcycles: longer than 1.2 m or faster than 3 m/s.
     TwoWheeler,
@@ -20,7 +20,9 @@ pub enum ObjectClass {
 }
 
 impl ObjectClass {
-    /// The class of an object of `length × width` (m) whose top speed is `speed` (m/s).
+    /// The class of an object `length` long along its heading and `width`
+    /// wide across it (m), whose top speed is `speed` (m/s). A vehicle seen
+    /// from behind is short along its heading but wide across it.
     ///
     /// ```
     /// use cogrid_track::ObjectClass;
@@ -30,7 +32,7 @@ impl ObjectClass {
     /// assert_eq!(ObjectClass::of(0.5, 0.5, 1.4), ObjectClass::Pedestrian);
     /// ```
     pub fn of(length: f64, width: f64, speed: f64) -> ObjectClass {
-        let (l, w) = (length.max(width), length.min(width));
+        let (l, w) = (length, width);
         if w >= 1.3 || l >= 2.8 {
             ObjectClass::Vehicle
         } else if l >= 1.2 || speed > 3.0 {

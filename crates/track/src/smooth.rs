@@ -13,6 +13,14 @@ use crate::output::{ObjectClass, TrackRow, Tracks};
 use crate::tracker::track_size;
 use crate::{OrientedBox, TrackConfig, TrackError};
 
+/// A run of a track whose centres stay within this distance (m) of its first
+/// centre stood still (the centre of a static object's unstable border
+/// wanders by up to a car's half width).
+const STILL_RADIUS_M: f64 = 1.0;
+/// A still run whose cells touch the static scene this often (mean fraction
+/// of cells next to static-scene cells) is the border of a static object.
+const GLUED_FRACTION: f64 = 0.3;
+
 /// One measured frame of a track.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Measured {
@@ -29,6 +37,8 @@ pub(crate) struct Measured {
     pub cells: usize,
     pub sources: u32,
     pub hits: u32,
+    /// Fraction of its cells next to I or S cells.
+    pub touch: f64,
 }
 
 /// What a track measured over its life.
@@ -87,11 +97,55 @@ fn headings(states: &[State], measured_axes: &[Option<f64>], moving: f64) -> Vec
     h.into_iter().map(|x| x.unwrap_or(first)).collect()
 }
 
+/// The longest run of `rows` (from the start when `head`, else from the end)
+/// that stays within `STILL_RADIUS_M` of its first row and clings to the
+/// static scene (mean touch above `GLUED_FRACTION`): its length.
+fn glued_run(rows: &[Measured], head: bool) -> usize {
+    let n = rows.len();
+    let at = |i: usize| if head { &rows[i] } else { &rows[n - 1 - i] };
+    let Some(first) = (n > 0).then(|| at(0).centre) else {
+        return 0;
+    };
+    let mut len = 0;
+    while len < n {
+        let c = at(len).centre;
+        if (c[0] - first[0]).hypot(c[1] - first[1]) > STILL_RADIUS_M {
+            break;
+        }
+        len += 1;
+    }
+    // the longest prefix of that run whose mean touch is high enough
+    let mut sum = 0.0;
+    let mut best = 0;
+    for i in 0..len {
+        sum += at(i).touch;
+        if sum / (i + 1) as f64 > GLUED_FRACTION {
+            best = i + 1;
+        }
+    }
+    best
+}
+
+/// A track without the runs at its ends where it stood still on the static
+/// scene: dynamic cells that never move and cling to a static object are its
+/// unstable border, and a track that reaches such a border after its object
+/// left would otherwise stay on it.
+fn trimmed(t: &TrackHistory) -> TrackHistory {
+    let head = glued_run(&t.rows, true);
+    let rest = &t.rows[head..];
+    let tail = glued_run(rest, false);
+    TrackHistory {
+        id: t.id,
+        rows: rest[..rest.len() - tail].to_vec(),
+    }
+}
+
 fn smooth_one(
     cfg: &TrackConfig,
     frames: &[(usize, f64)],
     t: &TrackHistory,
 ) -> Result<Option<(Vec<TrackRow>, usize)>, TrackError> {
+    let t = &trimmed(t);
     let measured = t.rows.len();
     let mean_cells = t.rows.iter().map(|r| r.cells as f64).sum::<f64>() / measured.max(1) as f64;
     if measured < cfg.min_track_frames || mean_cells < cfg.min_mean_cells {
@@ -107,6 +161,7 @@ fn smooth_one(
             free: r.free,
             sources: r.sources,
             hits: r.hits,
+            touch: r.touch,
         };
         let a = m.anchor(r.heading, [0.0, 0.0]);
         ls.push(a.dims[0]);

@@ -267,6 +267,7 @@ impl Tracker {
                 cells: mine.len(),
                 sources: m.as_ref().map_or(0, |m| m.sources),
                 hits: m.as_ref().map_or(0, |m| m.hits),
+                touch: 0.0,
             });
         }
         Ok(())
@@ -474,6 +475,7 @@ impl Tracker {
             cells: m.cells.len(),
             sources: m.sources,
             hits: m.hits,
+            touch: m.touch,
         });
         Ok(())
     }
@@ -514,6 +516,7 @@ impl Tracker {
                     cells: m.cells.len(),
                     sources: m.sources,
                     hits: m.hits,
+                    touch: m.touch,
                 }],
             },
             filter,
