@@ -100,16 +100,27 @@ impl Outputs {
     }
 
     /// `static_objects.csv`: the background map's static objects
-    /// (`x,y,cells,min_x,min_y,max_x,max_y`; ENU m).
-    pub fn static_objects(&self, objects: &[Object]) -> Result<(), PipelineError> {
+    /// (`x,y,cells,min_x,min_y,max_x,max_y,heading,length,width`; ENU m, rad:
+    /// the centre of the fitted box, its cells' extent, the box).
+    pub fn static_objects(&self, objects: &[cogrid_track::StaticBox]) -> Result<(), PipelineError> {
         write_atomic(&self.dir.join("static_objects.csv"), |w| {
-            writeln!(w, "x,y,cells,min_x,min_y,max_x,max_y")?;
-            for o in objects {
+            writeln!(w, "x,y,cells,min_x,min_y,max_x,max_y,heading,length,width")?;
+            for s in objects {
+                let (o, b) = (&s.object, &s.obox);
                 let e = &o.extent;
                 writeln!(
                     w,
-                    "{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3}",
-                    o.x, o.y, o.cells, e.min_x, e.min_y, e.max_x, e.max_y
+                    "{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3},{:.4},{:.3},{:.3}",
+                    o.x,
+                    o.y,
+                    o.cells,
+                    e.min_x,
+                    e.min_y,
+                    e.max_x,
+                    e.max_y,
+                    b.heading,
+                    b.length,
+                    b.width
                 )?;
             }
             Ok(())

@@ -20,7 +20,7 @@ use crate::outputs::Outputs;
 use crate::report::{FilterScores, PassTimes, Report};
 use crate::{FrameSource, ObjectTracker, PipelineConfig, PipelineError, TrackedObject, Truth};
 use cogrid_eval::Visibility;
-use cogrid_track::{FrameInput, Tracker, Tracks};
+use cogrid_track::{static_objects, FrameInput, OrientedBox, StaticBox, Tracker, Tracks};
 
 /// The whole method, configured once, run on any [`FrameSource`].
 ///
@@ -171,7 +171,29 @@ impl Pipeline {
         };
 
         // The background map: pictures, grid file, static objects, cell scores.
-        let statics = extract_objects(&map, is_static, dbscan)?;
+        // Static objects: the map's S clusters, split into single objects by
+        // the object level (or the plain clusters without it).
+        let static_boxes: Vec<StaticBox> = if cfg.track.enabled {
+            static_objects(&map, dbscan, &cfg.track.priors)?
+        } else {
+            extract_objects(&map, is_static, dbscan)?
+                .into_iter()
+                .map(|o| {
+                    let e = o.extent;
+                    StaticBox {
+                        object: o,
+                        obox: OrientedBox::new(
+                            (e.min_x + e.max_x) / 2.0,
+                            (e.min_y + e.max_y) / 2.0,
+                            0.0,
+                            e.max_x - e.min_x,
+                            e.max_y - e.min_y,
+                        ),
+                    }
+                })
+                .collect()
+        };
+        let statics: Vec<Object> = static_boxes.iter().map(|s| s.object).collect();
         let static_scores = match truth {
             Some(tr) => Some(crate::scoring::score_statics(
                 &protocol, &statics, tr, frames,
@@ -192,7 +214,7 @@ impl Pipeline {
             None => (None, None),
         };
         outputs.background_map(&map)?;
-        outputs.static_objects(&statics)?;
+        outputs.static_objects(&static_boxes)?;
         if let Some(tr) = truth.and_then(|t| t.raster.as_ref()) {
             let mid = frames.frame_time(n / 2);
             outputs.truth_picture(&tr(fusion.geometry(), mid), "truth_mid.png")?;

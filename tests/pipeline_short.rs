@@ -68,6 +68,7 @@ fn a_short_scenario_maps_and_scores() {
         "metrics.json",
         "dynamic_objects.csv",
         "static_objects.csv",
+        "tracks.csv",
     ] {
         assert!(out.path().join(f).exists(), "{f} written");
     }
@@ -81,4 +82,54 @@ fn a_short_scenario_maps_and_scores() {
     assert_eq!((a.width, a.height), (b.width, b.height));
     assert!((a.origin_x - b.origin_x).abs() < 1e-9 && (a.origin_y - b.origin_y).abs() < 1e-9);
     assert!((a.resolution - b.resolution).abs() < 1e-12);
+
+    // The object level: tracks above the same final grids score at least as
+    // well as the clusters, and tracks.csv holds their rows.
+    let tracks = report
+        .tracks
+        .as_ref()
+        .expect("the object level is on by default");
+    let t = &tracks.dynamic_objects.as_ref().unwrap().total;
+    assert!(
+        t.f1 >= dynamic.f1,
+        "tracks F1 {} < clusters {}",
+        t.f1,
+        dynamic.f1
+    );
+    let tt = tracks.tracking.as_ref().unwrap();
+    assert!(
+        tt.idf1.unwrap() >= tracking.idf1.unwrap(),
+        "tracks IDF1 {:?}",
+        tt.idf1
+    );
+    let boxes = tracks.boxes.as_ref().unwrap();
+    assert!(
+        boxes.cars.centre_error_median_m.unwrap() <= 0.3,
+        "{boxes:?}"
+    );
+    assert!(boxes.cars.bev_iou_median.unwrap() >= 0.7, "{boxes:?}");
+    let observable = tracks.observable.as_ref().unwrap();
+    let o = &observable.dynamic_objects.as_ref().unwrap().total;
+    assert!(
+        o.recall >= t.recall - 1e-12,
+        "observable recall {} vs {}",
+        o.recall,
+        t.recall
+    );
+    let (rows, names) = cogrid::track::read_tracks_file(out.path().join("tracks.csv")).unwrap();
+    assert!(rows.len() >= t.tp, "{} rows", rows.len());
+    assert!(
+        names.iter().all(|n| report.sources.contains(n)),
+        "{names:?}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("metrics.json")).unwrap()).unwrap();
+    for key in ["mota", "motp", "idf1", "hota", "switches"] {
+        assert!(
+            !json["tracks"]["tracking"][key].is_null(),
+            "tracks.tracking.{key}"
+        );
+    }
+    assert!(json["tracks"]["dynamic_objects"]["total"]["f1"].is_number());
+    assert!(json["tracks"]["boxes"]["bev_iou_median"].is_number());
 }

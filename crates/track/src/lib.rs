@@ -43,6 +43,7 @@ mod input;
 mod measure;
 pub mod motion;
 mod output;
+mod segments;
 mod smooth;
 mod tracker;
 
@@ -55,4 +56,5 @@ pub use input::{
 };
 pub use measure::Measurement;
 pub use output::{ObjectClass, TrackRow, Tracks};
+pub use segments::{split_oversized, static_objects, StaticBox};
 pub use tracker::Tracker;

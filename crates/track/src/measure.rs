@@ -248,28 +248,46 @@ pub(crate) fn clusters(
         .collect())
 }
 
-/// Splits `points` into `k` groups along the axis of heading `axis`, at the
-/// `k − 1` widest gaps between consecutive projections; groups keep their order.
-pub(crate) fn split_along(points: &[[f64; 2]], axis: f64, k: usize) -> Vec<Vec<[f64; 2]>> {
+/// Splits `points` into `k` groups along the axis of heading `axis`: the
+/// extent is cut near its `k` equal parts (people side by side are of a
+/// size), each cut at the widest gap between consecutive projections within
+/// a quarter part of the ideal cut; groups keep their order. `None` when one
+/// of those gaps is narrower than `min_gap` (m): a continuous surface, not
+/// several objects side by side.
+pub(crate) fn split_along(
+    points: &[[f64; 2]],
+    axis: f64,
+    k: usize,
+    min_gap: f64,
+) -> Option<Vec<Vec<[f64; 2]>>> {
     if k <= 1 || points.len() < k {
-        return vec![points.to_vec()];
+        return Some(vec![points.to_vec()]);
     }
     let (s, c) = axis.sin_cos();
     let mut proj: Vec<(f64, [f64; 2])> = points.iter().map(|p| (c * p[0] + s * p[1], *p)).collect();
     proj.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut gaps: Vec<(f64, usize)> = proj
-        .windows(2)
-        .enumerate()
-        .map(|(i, w)| (w[1].0 - w[0].0, i + 1))
-        .collect();
-    gaps.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-    let mut cuts: Vec<usize> = gaps.iter().take(k - 1).map(|g| g.1).collect();
-    cuts.sort_unstable();
+    let (lo, hi) = (proj[0].0, proj[proj.len() - 1].0);
+    let part = (hi - lo) / k as f64;
+    let mut cuts = Vec::with_capacity(k - 1);
+    for j in 1..k {
+        let ideal = lo + part * j as f64;
+        let best = proj
+            .windows(2)
+            .enumerate()
+            .filter(|(_, w)| ((w[0].0 + w[1].0) / 2.0 - ideal).abs() <= part / 4.0)
+            .map(|(i, w)| (w[1].0 - w[0].0, i + 1))
+            .max_by(|a, b| a.0.total_cmp(&b.0))?;
+        if best.0 < min_gap || best.0 <= 0.0 {
+            return None;
+        }
+        cuts.push(best.1);
+    }
+    cuts.dedup();
     let mut out = Vec::with_capacity(k);
     let mut start = 0;
     for cut in cuts.into_iter().chain(std::iter::once(proj.len())) {
         out.push(proj[start..cut].iter().map(|p| p.1).collect());
         start = cut;
     }
-    out
+    Some(out)
 }

@@ -11,30 +11,31 @@ use crate::OrientedBox;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ObjectClass {
-    /// Cars, vans, trucks: wider than 1.3 m across the heading or longer than 2.8 m along it.
+    /// Cars, vans, trucks (see [`ObjectClass::of`]).
     Vehicle,
-    /// Bicycles and motorcycles: longer than 1.2 m or faster than 3 m/s.
+    /// Bicycles and motorcycles.
     TwoWheeler,
-    /// Everything smaller and slower.
+    /// People (alone, or side by side before they are told apart).
     Pedestrian,
 }
 
 impl ObjectClass {
     /// The class of an object `length` long along its heading and `width`
-    /// wide across it (m), whose top speed is `speed` (m/s). A vehicle seen
-    /// from behind is short along its heading but wide across it.
+    /// wide across it (m), whose top speed is `speed` (m/s):
     ///
-    /// ```
-    /// use cogrid_track::ObjectClass;
-    /// assert_eq!(ObjectClass::of(4.5, 1.8, 10.0), ObjectClass::Vehicle);
-    /// assert_eq!(ObjectClass::of(0.5, 1.8, 0.0), ObjectClass::Vehicle); // seen from behind
-    /// assert_eq!(ObjectClass::of(1.8, 0.6, 5.0), ObjectClass::TwoWheeler);
-    /// assert_eq!(ObjectClass::of(0.5, 0.5, 1.4), ObjectClass::Pedestrian);
-    /// ```
+    /// - longer than 2.8 m: a vehicle;
+    /// - 1.6–2.3 m wide (a vehicle's rear or front), or 1.3–1.6 m wide and
+    ///   faster than walking (2.5 m/s): a vehicle seen from behind or ahead;
+    /// - wider than 2.3 m: a vehicle when at least 1 m long, else people side by side;
+    /// - longer than 1.2 m or faster than 3 m/s: a two-wheeler;
+    /// - else a pedestrian.
     pub fn of(length: f64, width: f64, speed: f64) -> ObjectClass {
         let (l, w) = (length, width);
-        if w >= 1.3 || l >= 2.8 {
+        let rear = (1.6..=2.3).contains(&w) || ((1.3..1.6).contains(&w) && speed > 2.5);
+        if l >= 2.8 || rear || (w > 2.3 && l >= 1.0) {
             ObjectClass::Vehicle
+        } else if w > 2.3 {
+            ObjectClass::Pedestrian
         } else if l >= 1.2 || speed > 3.0 {
             ObjectClass::TwoWheeler
         } else {

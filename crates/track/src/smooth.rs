@@ -37,8 +37,11 @@ pub(crate) struct Measured {
     pub cells: usize,
     pub sources: u32,
     pub hits: u32,
-    /// Fraction of its cells next to I or S cells.
+    /// Fraction of its cells next to static-scene cells.
     pub touch: f64,
+    /// The first measurement after the track was split from a group: the
+    /// size is measured anew from here, earlier rows keep their online centres.
+    pub resized: bool,
 }
 
 /// What a track measured over its life.
@@ -151,10 +154,12 @@ fn smooth_one(
     if measured < cfg.min_track_frames || mean_cells < cfg.min_mean_cells {
         return Ok(None);
     }
-    // Size from every measurement, in the frame of the heading it had then.
+    // Size from every measurement since the last split, in the frame of the
+    // heading it had then.
+    let since = t.rows.iter().rposition(|r| r.resized).unwrap_or(0);
     let (mut ls, mut ws) = (Vec::new(), Vec::new());
     let mut ms = Vec::with_capacity(measured);
-    for r in &t.rows {
+    for (i, r) in t.rows.iter().enumerate() {
         let m = Measurement {
             cells: Vec::new(),
             fit: r.obox,
@@ -163,9 +168,11 @@ fn smooth_one(
             hits: r.hits,
             touch: r.touch,
         };
-        let a = m.anchor(r.heading, [0.0, 0.0]);
-        ls.push(a.dims[0]);
-        ws.push(a.dims[1]);
+        if i >= since {
+            let a = m.anchor(r.heading, [0.0, 0.0]);
+            ls.push(a.dims[0]);
+            ws.push(a.dims[1]);
+        }
         ms.push(m);
     }
     let first = t.rows[0].frame;
@@ -191,7 +198,11 @@ fn smooth_one(
         let time = frames[first + k].1;
         match *row {
             Some(i) => {
-                let a = ms[i].anchor(t.rows[i].heading, size);
+                let mut a = ms[i].anchor(t.rows[i].heading, size);
+                if i < since {
+                    // before the split: the centre it had online, as a group
+                    a.centre = t.rows[i].centre;
+                }
                 let s2 = s0 * s0 + (0.25 * a.grown[0]).powi(2) + (0.25 * a.grown[1]).powi(2);
                 steps.push(Step::Measured(Fix {
                     time,

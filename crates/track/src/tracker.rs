@@ -9,11 +9,23 @@ use cogrid_eval::{assign_costs, Dbscan};
 use crate::measure::{clusters, dynamic_cells, split_along, wrap, Measurement};
 use crate::motion::{ConstantVelocity, Filter, Measurement as Fix};
 use crate::output::{ObjectClass, Tracks};
+use crate::segments::split_oversized;
 use crate::smooth::{smooth_tracks, KnownTrack, Measured, TrackHistory};
 use crate::{FrameInput, OrientedBox, TrackConfig, TrackError};
 
 /// The fastest a group of pedestrians walks (m/s): faster tracks are never split as groups.
 const WALKING_TOP_SPEED: f64 = 2.5;
+
+/// A standing line of cells shorter than this (m) may be people side by side;
+/// longer ones are a vehicle's side.
+const STANDING_GROUP_MAX: f64 = 3.0;
+
+/// People standing side by side are cut only at gaps wider than this many
+/// cells (a continuous surface has none wider than one cell).
+const GROUP_GAP_CELLS: f64 = 1.25;
+
+/// Measurements after which a track's velocity counts for its top speed.
+const SETTLED_MEASUREMENTS: usize = 10;
 
 /// A track while it is alive.
 struct Live {
@@ -29,6 +41,8 @@ struct Live {
     lengths: Vec<f64>,
     widths: Vec<f64>,
     top_speed: f64,
+    /// Split from a group: the next measurement starts a new size.
+    resized: bool,
 }
 
 /// The multi-object tracker: feed it every frame in time order with
@@ -148,7 +162,7 @@ impl Tracker {
             })
             .collect();
         let mut parts = self.claim(&groups, &centres, &preds);
-        self.split_parts(&mut parts, input.time);
+        self.split_parts(&mut parts, input.time, g.resolution);
 
         let meas: Vec<(Measurement, Option<usize>)> = parts
             .into_iter()
@@ -268,6 +282,7 @@ impl Tracker {
                 sources: m.as_ref().map_or(0, |m| m.sources),
                 hits: m.as_ref().map_or(0, |m| m.hits),
                 touch: 0.0,
+                resized: false,
             });
         }
         Ok(())
@@ -358,7 +373,12 @@ impl Tracker {
     /// Splits parts that hold several objects: a claimed part moving across
     /// its long axis (people walking abreast), and any part larger than the
     /// largest single object.
-    fn split_parts(&mut self, parts: &mut Vec<(Vec<[f64; 2]>, Option<usize>)>, time: f64) {
+    fn split_parts(
+        &mut self,
+        parts: &mut Vec<(Vec<[f64; 2]>, Option<usize>)>,
+        time: f64,
+        resolution: f64,
+    ) {
         let pr = self.cfg.priors;
         let mut out = Vec::with_capacity(parts.len());
         for (cells, owner) in parts.drain(..) {
@@ -367,25 +387,28 @@ impl Tracker {
             };
             let fit = fit.obox;
             let mut k = 1;
-            let mut axis = fit.heading;
-            if fit.length > pr.max_length || fit.width > pr.max_width {
-                k = (fit.length / pr.max_length).ceil().max(1.0) as usize;
+            let mut standing = false;
+            let oversized = fit.length > pr.max_length || fit.width > pr.max_width;
+            if oversized {
+                k = 2;
             } else if let (true, Some(t)) = (self.cfg.split_groups, owner) {
                 let tr = &self.live[t];
                 let v = tr.filter.predicted_at(time).velocity;
                 let speed = v[0].hypot(v[1]);
-                // People walk; a vehicle seen from behind is faster or was once seen long.
+                // People walk; a vehicle is faster or was once seen vehicle-long.
                 let walking =
-                    tr.top_speed <= WALKING_TOP_SPEED && p90(&tr.lengths).unwrap_or(0.0) < 1.0;
+                    tr.top_speed <= WALKING_TOP_SPEED && p90(&tr.lengths).unwrap_or(0.0) < 2.8;
                 if tr.confirmed
                     && walking
-                    && speed > self.cfg.moving_speed
+                    && fit.width < pr.max_pedestrian_width
                     && fit.length > pr.max_pedestrian_width
                 {
                     let across = wrap(v[1].atan2(v[0]) - fit.heading).sin().abs();
-                    if across > (60f64).to_radians().sin() && fit.width < pr.max_pedestrian_width {
+                    let abreast =
+                        speed > self.cfg.moving_speed && across > (60f64).to_radians().sin();
+                    standing = speed <= self.cfg.moving_speed && fit.length < STANDING_GROUP_MAX;
+                    if abreast || standing {
                         k = (fit.length / pr.max_pedestrian_width).ceil() as usize;
-                        axis = fit.heading;
                     }
                 }
             }
@@ -393,7 +416,25 @@ impl Tracker {
                 out.push((cells, owner));
                 continue;
             }
-            let pieces = split_along(&cells, axis, k);
+            let pieces = if oversized {
+                split_oversized(&cells, resolution, self.cfg.cluster_eps, &pr)
+            } else {
+                // Walking abreast is told by the motion; standing side by side
+                // only by a gap the grid resolves.
+                let min_gap = if standing {
+                    resolution * GROUP_GAP_CELLS
+                } else {
+                    0.0
+                };
+                match split_along(&cells, fit.heading, k, min_gap) {
+                    // every piece must be an object of its own, not a stray cell
+                    Some(p) if p.iter().all(|q| q.len() >= self.cfg.cluster_min_points) => p,
+                    _ => {
+                        out.push((cells, owner));
+                        continue;
+                    }
+                }
+            };
             // The owner keeps the piece nearest to its prediction; it restarts its size.
             let keep = owner.map(|t| {
                 let p = self.live[t].filter.predicted_at(time).position;
@@ -411,6 +452,7 @@ impl Tracker {
                 let tr = &mut self.live[t];
                 tr.lengths.clear();
                 tr.widths.clear();
+                tr.resized = true;
                 best.1
             });
             for (i, piece) in pieces.into_iter().enumerate() {
@@ -451,7 +493,9 @@ impl Tracker {
         })?;
         let st = t.filter.state();
         let speed = st.velocity[0].hypot(st.velocity[1]);
-        if t.measured >= 2 {
+        // The top speed once the velocity has settled (a young track's
+        // velocity still carries its first centres' jumps).
+        if t.measured >= SETTLED_MEASUREMENTS {
             t.top_speed = t.top_speed.max(speed);
         }
         t.heading = if speed > moving_speed && t.measured >= 2 {
@@ -476,6 +520,7 @@ impl Tracker {
             sources: m.sources,
             hits: m.hits,
             touch: m.touch,
+            resized: std::mem::take(&mut t.resized),
         });
         Ok(())
     }
@@ -517,6 +562,7 @@ impl Tracker {
                     sources: m.sources,
                     hits: m.hits,
                     touch: m.touch,
+                    resized: false,
                 }],
             },
             filter,
@@ -528,6 +574,7 @@ impl Tracker {
             lengths: vec![a.dims[0]],
             widths: vec![a.dims[1]],
             top_speed: 0.0,
+            resized: false,
         });
         Ok(())
     }
