@@ -150,6 +150,7 @@ pub fn evaluation_picture(
                     let f = t as f64 / n as f64;
                     let (px, py) = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
                     put(img, px, py, colour);
+                    put(img, px + 1.0, py + 1.0, colour);
                 }
             }
             // the front face's middle: a tick toward the heading

@@ -320,5 +320,51 @@ pub(crate) fn smooth_tracks(
     }
     out.rows
         .sort_by(|a, b| a.frame.cmp(&b.frame).then(a.id.cmp(&b.id)));
+    suppress_duplicates(&mut out);
     Ok(out)
+}
+
+/// Two tracks on one object: per frame, a row whose centre lies inside the
+/// box of a stronger row (or whose box holds the stronger row's centre) is
+/// a duplicate and is removed; two pedestrians only when their boxes also
+/// overlap by more than 0.3 IoU. Strength: known boxes first, then the number
+/// of measured rows of the track. Tracks left without rows are no longer counted.
+fn suppress_duplicates(out: &mut Tracks) {
+    use std::collections::HashMap;
+    let mut measured: HashMap<u64, usize> = HashMap::new();
+    for r in &out.rows {
+        *measured.entry(r.id).or_default() += usize::from(!r.interpolated);
+    }
+    let before: std::collections::HashSet<u64> = out.rows.iter().map(|r| r.id).collect();
+    let strength = |r: &TrackRow| (r.known, measured[&r.id], std::cmp::Reverse(r.id));
+    let mut kept: Vec<TrackRow> = Vec::with_capacity(out.rows.len());
+    let mut start = 0;
+    while start < out.rows.len() {
+        let frame = out.rows[start].frame;
+        let end = start + out.rows[start..].partition_point(|r| r.frame == frame);
+        let mut rows: Vec<TrackRow> = out.rows[start..end].to_vec();
+        rows.sort_by_key(|r| std::cmp::Reverse(strength(r)));
+        let first = kept.len();
+        for r in rows {
+            let dup = kept[first..].iter().any(|k| {
+                let inside =
+                    k.obox.contains(r.obox.x, r.obox.y) || r.obox.contains(k.obox.x, k.obox.y);
+                // people side by side are told apart by overlap, not by a centre
+                let people =
+                    k.class == ObjectClass::Pedestrian && r.class == ObjectClass::Pedestrian;
+                inside && (!people || k.obox.iou(&r.obox) > 0.3)
+            });
+            if !dup {
+                kept.push(r);
+            }
+        }
+        kept[first..].sort_by_key(|r| r.id);
+        start = end;
+    }
+    out.rows = kept;
+    let after: std::collections::HashSet<u64> = out.rows.iter().map(|r| r.id).collect();
+    let gone = before.len() - after.len();
+    out.tracks -= gone.min(out.tracks);
+    out.dropped += gone;
+    out.bridged_frames = out.rows.iter().filter(|r| r.interpolated).count();
 }
