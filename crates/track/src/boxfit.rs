@@ -340,14 +340,19 @@ pub struct BoxFitParams {
     pub polish_iterations: usize,
 }
 
+impl BoxFitParams {
+    /// The defaults, as a constant (for `..BoxFitParams::DEFAULT` in constants).
+    pub const DEFAULT: BoxFitParams = BoxFitParams {
+        angle_step_deg: 1.0,
+        criterion: Criterion::Closeness,
+        min_closeness_distance: 0.01,
+        polish_iterations: 5,
+    };
+}
+
 impl Default for BoxFitParams {
     fn default() -> Self {
-        BoxFitParams {
-            angle_step_deg: 1.0,
-            criterion: Criterion::Closeness,
-            min_closeness_distance: 0.01,
-            polish_iterations: 5,
-        }
+        BoxFitParams::DEFAULT
     }
 }
 

@@ -12,6 +12,14 @@ use crate::boxfit::{fit_box, BoxFitParams};
 use crate::input::lattice_cell;
 use crate::{FrameInput, OrientedBox, TrackError};
 
+/// How the object level fits boxes: a 3° search (its local refinement and
+/// least-squares polish make the heading finer than the step), twice as fast
+/// as the 1° default.
+pub(crate) const FIT: BoxFitParams = BoxFitParams {
+    angle_step_deg: 3.0,
+    ..BoxFitParams::DEFAULT
+};
+
 /// Faces of a box in its own frame: front (+u), back (−u), left (+v), right (−v).
 pub(crate) const FRONT: usize = 0;
 pub(crate) const BACK: usize = 1;
@@ -63,23 +71,20 @@ pub(crate) fn wrap(a: f64) -> f64 {
 }
 
 impl Measurement {
-    /// Builds a measurement from cell centres; `None` without a cell.
-    pub(crate) fn new(cells: Vec<[f64; 2]>, input: &FrameInput<'_>) -> Option<Measurement> {
-        let fit = fit_box(&cells, 0.0, &BoxFitParams::default())?.obox;
-        let g = input.grid.geometry();
+    /// Builds a measurement from cell centres (with their box when already
+    /// fitted); `None` without a cell.
+    pub(crate) fn new(
+        cells: Vec<[f64; 2]>,
+        fit: Option<OrientedBox>,
+        input: &FrameInput<'_>,
+    ) -> Option<Measurement> {
+        let fit = match fit {
+            Some(f) => f,
+            None => fit_box(&cells, 0.0, &FIT)?.obox,
+        };
         let free = free_faces(&fit, input.grid);
         let touch = touching(&cells, input.grid);
-        let (mut sources, mut hits) = (0u32, 0u32);
-        if !input.evidence.is_empty() {
-            for c in &cells {
-                if let Some((col, row)) = g.cell_of(c[0], c[1]) {
-                    if let Some(e) = input.evidence_at(lattice_cell(g, col, row)) {
-                        sources |= e.sources;
-                        hits = hits.saturating_add(e.hits);
-                    }
-                }
-            }
-        }
+        let (sources, hits) = evidence_of(&cells, input);
         Some(Measurement {
             cells,
             fit,
@@ -141,6 +146,23 @@ impl Measurement {
             free,
         }
     }
+}
+
+/// The sources (bit mask) and hits behind `cells` (cell centres).
+pub(crate) fn evidence_of(cells: &[[f64; 2]], input: &FrameInput<'_>) -> (u32, u32) {
+    let g = input.grid.geometry();
+    let (mut sources, mut hits) = (0u32, 0u32);
+    if !input.evidence.is_empty() {
+        for c in cells {
+            if let Some((col, row)) = g.cell_of(c[0], c[1]) {
+                if let Some(e) = input.evidence_at(lattice_cell(g, col, row)) {
+                    sources |= e.sources;
+                    hits = hits.saturating_add(e.hits);
+                }
+            }
+        }
+    }
+    (sources, hits)
 }
 
 /// The fraction of free cells just outside each face of `b` (front, back, left, right).

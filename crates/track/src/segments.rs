@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 
-use crate::boxfit::{fit_box, BoxFitParams};
+use crate::boxfit::fit_box;
 use crate::{OrientedBox, SizePriors};
 
 /// `true` if `b` fits the largest single object.
@@ -42,7 +42,7 @@ pub fn split_oversized(
     gap: f64,
     priors: &SizePriors,
 ) -> Vec<Vec<[f64; 2]>> {
-    let params = BoxFitParams::default();
+    let params = crate::measure::FIT;
     match fit_box(points, 0.0, &params) {
         Some(f) if !fits(&f.obox, priors) => {}
         _ => return vec![points.to_vec()],
@@ -194,7 +194,7 @@ pub fn static_objects(
             })
             .collect();
         for part in split_oversized(&cells, g.resolution, dbscan.eps, priors) {
-            let Some(fit) = fit_box(&part, 0.0, &BoxFitParams::default()) else {
+            let Some(fit) = fit_box(&part, 0.0, &crate::measure::FIT) else {
                 continue;
             };
             let h = g.resolution / 2.0;

@@ -326,8 +326,9 @@ pub(crate) fn smooth_tracks(
 
 /// Two tracks on one object: per frame, a row whose centre lies inside the
 /// box of a stronger row (or whose box holds the stronger row's centre) is
-/// a duplicate and is removed; two pedestrians only when their boxes also
-/// overlap by more than 0.3 IoU. Strength: known boxes first, then the number
+/// a duplicate (by a stronger row that is not a vehicle, only when their
+/// boxes also overlap by more than 0.3 IoU); a track that is a duplicate in
+/// at least half its rows loses those rows. Strength: known boxes first, then the number
 /// of measured rows of the track. Tracks left without rows are no longer counted.
 fn suppress_duplicates(out: &mut Tracks) {
     use std::collections::HashMap;
@@ -337,30 +338,51 @@ fn suppress_duplicates(out: &mut Tracks) {
     }
     let before: std::collections::HashSet<u64> = out.rows.iter().map(|r| r.id).collect();
     let strength = |r: &TrackRow| (r.known, measured[&r.id], std::cmp::Reverse(r.id));
-    let mut kept: Vec<TrackRow> = Vec::with_capacity(out.rows.len());
+    // Per frame, the rows that duplicate a stronger one.
+    let mut dup = vec![false; out.rows.len()];
     let mut start = 0;
     while start < out.rows.len() {
         let frame = out.rows[start].frame;
         let end = start + out.rows[start..].partition_point(|r| r.frame == frame);
-        let mut rows: Vec<TrackRow> = out.rows[start..end].to_vec();
-        rows.sort_by_key(|r| std::cmp::Reverse(strength(r)));
-        let first = kept.len();
-        for r in rows {
-            let dup = kept[first..].iter().any(|k| {
+        let mut order: Vec<usize> = (start..end).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(strength(&out.rows[i])));
+        let mut kept: Vec<usize> = Vec::with_capacity(order.len());
+        for i in order {
+            let r = &out.rows[i];
+            let is_dup = kept.iter().any(|&j| {
+                let k = &out.rows[j];
                 let inside =
                     k.obox.contains(r.obox.x, r.obox.y) || r.obox.contains(k.obox.x, k.obox.y);
-                // people side by side are told apart by overlap, not by a centre
-                let people =
-                    k.class == ObjectClass::Pedestrian && r.class == ObjectClass::Pedestrian;
-                inside && (!people || k.obox.iou(&r.obox) > 0.3)
+                // inside a vehicle's box nothing else fits; small road users
+                // side by side are told apart by overlap, not by a centre
+                let vehicle = k.known || k.class == ObjectClass::Vehicle;
+                inside && (vehicle || k.obox.iou(&r.obox) > 0.3)
             });
-            if !dup {
-                kept.push(r);
+            if is_dup {
+                dup[i] = true;
+            } else {
+                kept.push(i);
             }
         }
-        kept[first..].sort_by_key(|r| r.id);
         start = end;
     }
+    // A track that duplicates another for at least half its rows loses those rows.
+    let mut count: HashMap<u64, (usize, usize)> = HashMap::new();
+    for (r, &d) in out.rows.iter().zip(&dup) {
+        let c = count.entry(r.id).or_default();
+        c.0 += usize::from(d);
+        c.1 += 1;
+    }
+    let kept: Vec<TrackRow> = out
+        .rows
+        .iter()
+        .zip(&dup)
+        .filter(|(r, &d)| {
+            let (n, all) = count[&r.id];
+            !(d && 2 * n >= all)
+        })
+        .map(|(r, _)| *r)
+        .collect();
     out.rows = kept;
     let after: std::collections::HashSet<u64> = out.rows.iter().map(|r| r.id).collect();
     let gone = before.len() - after.len();

@@ -6,7 +6,7 @@
 
 use cogrid_eval::{assign_costs, Dbscan};
 
-use crate::measure::{clusters, dynamic_cells, split_along, wrap, Measurement};
+use crate::measure::{clusters, dynamic_cells, evidence_of, split_along, wrap, Measurement};
 use crate::motion::{ConstantVelocity, Filter, Measurement as Fix};
 use crate::output::{ObjectClass, Tracks};
 use crate::segments::split_oversized;
@@ -26,6 +26,12 @@ const GROUP_GAP_CELLS: f64 = 1.25;
 
 /// Measurements after which a track's velocity counts for its top speed.
 const SETTLED_MEASUREMENTS: usize = 10;
+
+/// A candidate object: its cells, the track claiming it, its box if fitted.
+type Part = (Vec<[f64; 2]>, Option<usize>, Option<OrientedBox>);
+
+/// Measured extents a track keeps for its size (the latest ones).
+const SIZE_HISTORY: usize = 200;
 
 /// A track while it is alive.
 struct Live {
@@ -152,21 +158,24 @@ impl Tracker {
             .collect();
 
         // Predictions, and the parts of each cluster the tracks claim.
+        let sizes: Vec<[f64; 2]> = self.live.iter().map(|t| self.size_of(t)).collect();
         let preds: Vec<OrientedBox> = self
             .live
             .iter()
-            .map(|t| {
+            .zip(&sizes)
+            .map(|(t, &[l, w])| {
                 let p = t.filter.predicted_at(input.time);
-                let [l, w] = self.size_of(t);
                 OrientedBox::new(p.position[0], p.position[1], t.heading, l, w)
             })
             .collect();
-        let mut parts = self.claim(&groups, &centres, &preds);
-        self.split_parts(&mut parts, input.time, g.resolution);
+        let parts = self.claim(&groups, &centres, &preds);
+        let parts = self.split_parts(parts, input.time, g.resolution);
 
         let meas: Vec<(Measurement, Option<usize>)> = parts
             .into_iter()
-            .filter_map(|(cells, owner)| Measurement::new(cells, input).map(|m| (m, owner)))
+            .filter_map(|(cells, owner, fit)| {
+                Measurement::new(cells, fit, input).map(|m| (m, owner))
+            })
             .collect();
 
         // Gated assignment of measurements to predictions.
@@ -175,11 +184,17 @@ impl Tracker {
             .iter()
             .enumerate()
             .map(|(i, t)| {
-                let size = self.size_of(t);
+                let size = sizes[i];
                 let p = preds[i];
+                let reach = self.cfg.gate + 0.5 * (p.length.hypot(p.width));
                 meas.iter()
                     .map(|(m, owner)| {
                         if owner.is_some_and(|o| o != i) {
+                            return None;
+                        }
+                        let far = (m.fit.x - p.x).hypot(m.fit.y - p.y)
+                            > reach + 0.5 * m.fit.length.hypot(m.fit.width);
+                        if far {
                             return None;
                         }
                         let a = m.anchor(t.heading, size);
@@ -259,7 +274,7 @@ impl Tracker {
                     mine.push(*c);
                 }
             }
-            let m = Measurement::new(mine.clone(), input);
+            let (sources, hits) = evidence_of(&mine, input);
             let idx = match self.known.iter().position(|t| t.key == k.key) {
                 Some(i) => i,
                 None => {
@@ -279,8 +294,8 @@ impl Tracker {
                 heading: b.heading,
                 free: [1.0; 4],
                 cells: mine.len(),
-                sources: m.as_ref().map_or(0, |m| m.sources),
-                hits: m.as_ref().map_or(0, |m| m.hits),
+                sources,
+                hits,
                 touch: 0.0,
                 resized: false,
             });
@@ -375,14 +390,14 @@ impl Tracker {
     /// largest single object.
     fn split_parts(
         &mut self,
-        parts: &mut Vec<(Vec<[f64; 2]>, Option<usize>)>,
+        parts: Vec<(Vec<[f64; 2]>, Option<usize>)>,
         time: f64,
         resolution: f64,
-    ) {
+    ) -> Vec<Part> {
         let pr = self.cfg.priors;
         let mut out = Vec::with_capacity(parts.len());
-        for (cells, owner) in parts.drain(..) {
-            let Some(fit) = crate::boxfit::fit_box(&cells, 0.0, &Default::default()) else {
+        for (cells, owner) in parts {
+            let Some(fit) = crate::boxfit::fit_box(&cells, 0.0, &crate::measure::FIT) else {
                 continue;
             };
             let fit = fit.obox;
@@ -413,7 +428,7 @@ impl Tracker {
                 }
             }
             if k <= 1 {
-                out.push((cells, owner));
+                out.push((cells, owner, Some(fit)));
                 continue;
             }
             let pieces = if oversized {
@@ -430,7 +445,7 @@ impl Tracker {
                     // every piece must be an object of its own, not a stray cell
                     Some(p) if p.iter().all(|q| q.len() >= self.cfg.cluster_min_points) => p,
                     _ => {
-                        out.push((cells, owner));
+                        out.push((cells, owner, Some(fit)));
                         continue;
                     }
                 }
@@ -460,10 +475,10 @@ impl Tracker {
                     continue;
                 }
                 let o = if keep == Some(i) { owner } else { None };
-                out.push((piece, o));
+                out.push((piece, o, None));
             }
         }
-        *parts = out;
+        out
     }
 
     fn sigma(&self, grown: [f64; 2]) -> f64 {
@@ -503,6 +518,10 @@ impl Tracker {
         } else {
             a.axis
         };
+        if t.lengths.len() >= SIZE_HISTORY {
+            t.lengths.remove(0);
+            t.widths.remove(0);
+        }
         t.lengths.push(a.dims[0]);
         t.widths.push(a.dims[1]);
         t.measured += 1;
