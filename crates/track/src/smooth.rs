@@ -241,6 +241,13 @@ fn smooth_one(
         source: e,
     })?;
     let hs = headings(&states, &axes, cfg.moving_speed);
+    // A pedestrian's box is about square: its heading is the walking
+    // direction, with the longer extent put along it (so that `length ≥
+    // width` does not turn the box by 90°).
+    let row_size = match class {
+        ObjectClass::Pedestrian => [size[0].max(size[1]), size[0].min(size[1])],
+        _ => size,
+    };
     let mut bridged = 0;
     let rows = states
         .iter()
@@ -257,7 +264,7 @@ fn smooth_one(
                 time: frames[first + k].1,
                 id: t.id,
                 class,
-                obox: OrientedBox::new(s.position[0], s.position[1], h, size[0], size[1]),
+                obox: OrientedBox::new(s.position[0], s.position[1], h, row_size[0], row_size[1]),
                 velocity: s.velocity,
                 cells: r.map_or(0, |r| r.cells),
                 sources: r.map_or(0, |r| r.sources),
