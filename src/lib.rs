@@ -6,7 +6,9 @@
 //! and objects scored against truth (Huet et al., 2023).
 //!
 //! The crates are re-exported ([`dst`], [`grid`], [`lidar`], [`bgmap`],
-//! [`eval`], [`sim`]) and wired together by [`Pipeline`]:
+//! [`eval`], [`track`], [`sim`]) and wired together by [`Pipeline`]; the
+//! object level ([`track`]) turns the final grids into tracked, box-shaped,
+//! smoothed objects (`tracks.csv`, [`Report::tracks`]):
 //!
 //! ```no_run
 //! use cogrid::{Pipeline, PipelineConfig, SimFrames, Truth, TruthBoxes};

@@ -33,37 +33,39 @@ fn three_pedestrians_abreast_are_three_tracks() {
     println!("{}", report.table());
 
     let (rows, _) = cogrid::track::read_tracks_file(out.path().join("tracks.csv")).unwrap();
-    let (mut frames, mut three) = (0, 0);
+    let (mut frames, mut three, mut extra) = (0, 0, 0);
     let mut ids = std::collections::BTreeSet::new();
     for k in 100..160 {
-        let people: Vec<_> = sim
+        let people: Vec<[f64; 2]> = sim
             .truth(k)
             .boxes
             .into_iter()
             .filter(|b| b.class == "pedestrian")
+            .map(|b| [b.x, b.y])
             .collect();
         assert_eq!(people.len(), 3);
-        let near: std::collections::BTreeSet<u64> = rows
-            .iter()
-            .filter(|r| r.frame == k && !r.known)
-            .filter(|r| {
-                people
-                    .iter()
-                    .any(|p| (p.x - r.obox.x).hypot(p.y - r.obox.y) < 0.5)
-            })
-            .map(|r| r.id)
-            .collect();
+        let here: Vec<&cogrid::track::TrackRow> =
+            rows.iter().filter(|r| r.frame == k && !r.known).collect();
+        let centres: Vec<[f64; 2]> = here.iter().map(|r| [r.obox.x, r.obox.y]).collect();
+        // one distinct track within 0.5 m of each person
+        let a = cogrid::eval::assign(&people, &centres, cogrid::eval::Gate::new(0.5)).unwrap();
         frames += 1;
-        if near.len() == 3 {
+        if a.matches.len() == 3 {
             three += 1;
         }
-        ids.extend(near);
+        ids.extend(a.matches.iter().map(|m| here[m.detection].id));
+        extra += a.unmatched_detections.len();
     }
-    // Measured: three tracks within 0.5 m of the three people in every frame
-    // of the crossing (the clusters give one object).
+    println!("three tracks in {three} of {frames} frames, {extra} extra rows, ids {ids:?}");
+    // Measured: all three people have their own track in 60 of the 60
+    // frames of the crossing (the clusters give one object); 11 extra rows.
     assert!(
         three as f64 >= 0.9 * frames as f64,
         "three tracks in {three} of {frames} frames"
+    );
+    assert!(
+        extra as f64 <= 0.5 * frames as f64,
+        "{extra} extra rows in {frames} frames"
     );
     assert!(ids.len() <= 5, "ids {ids:?}: identities must hold");
     let tracks = report.tracks.as_ref().unwrap();
