@@ -90,6 +90,46 @@ pub fn evaluation_picture(
         truth_matched[m.truth] = true;
         object_to[m.detection] = Some(m.truth);
     }
+    // An oriented outline; `second` offsets its second pixel (thickness),
+    // `tick` marks the front face's middle toward the heading.
+    let draw_box = |img: &mut RgbImage,
+                    [x, y, heading, len, wid]: [f64; 5],
+                    colour: [u8; 3],
+                    second: (f64, f64),
+                    tick: bool| {
+        let (sn, cs) = heading.sin_cos();
+        let corner = |u: f64, v: f64| {
+            to_px(
+                x + cs * u * len / 2.0 - sn * v * wid / 2.0,
+                y + sn * u * len / 2.0 + cs * v * wid / 2.0,
+            )
+        };
+        let c = [
+            corner(1.0, 1.0),
+            corner(-1.0, 1.0),
+            corner(-1.0, -1.0),
+            corner(1.0, -1.0),
+        ];
+        for k in 0..4 {
+            let (p, q) = (c[k], c[(k + 1) % 4]);
+            let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()).ceil() as usize).max(1);
+            for t in 0..=n {
+                let f = t as f64 / n as f64;
+                let (px, py) = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
+                put(img, px, py, colour);
+                put(img, px + second.0, py + second.1, colour);
+            }
+        }
+        if !tick {
+            return;
+        }
+        let (fx, fy) = corner(1.0, 0.0);
+        let (tx, ty) = corner(1.0 + 2.0 / len.max(0.5), 0.0);
+        for t in 0..=4 {
+            let f = t as f64 / 4.0;
+            put(img, fx + f * (tx - fx), fy + f * (ty - fy), colour);
+        }
+    };
     for (i, b) in truth.iter().chain(ignored).enumerate() {
         let colour = if i >= truth.len() {
             DONT_CARE
@@ -104,73 +144,38 @@ pub fn evaluation_picture(
         } else {
             (4.5, 1.8)
         };
-        let (sn, cs) = b.heading.sin_cos();
-        let corner = |u: f64, v: f64| {
-            to_px(
-                b.x + cs * u * len / 2.0 - sn * v * wid / 2.0,
-                b.y + sn * u * len / 2.0 + cs * v * wid / 2.0,
-            )
-        };
-        let c = [
-            corner(1.0, 1.0),
-            corner(-1.0, 1.0),
-            corner(-1.0, -1.0),
-            corner(1.0, -1.0),
-        ];
-        for k in 0..4 {
-            let (p, q) = (c[k], c[(k + 1) % 4]);
-            let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()).ceil() as usize).max(1);
-            for t in 0..=n {
-                let f = t as f64 / n as f64;
-                let (x, y) = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
-                put(&mut img, x, y, colour);
-                put(&mut img, x + 1.0, y, colour);
-            }
-        }
+        draw_box(
+            &mut img,
+            [b.x, b.y, b.heading, len, wid],
+            colour,
+            (1.0, 0.0),
+            false,
+        );
     }
-    let draw_box =
-        |img: &mut RgbImage, x: f64, y: f64, heading: f64, len: f64, wid: f64, colour: [u8; 3]| {
-            let (sn, cs) = heading.sin_cos();
-            let corner = |u: f64, v: f64| {
-                to_px(
-                    x + cs * u * len / 2.0 - sn * v * wid / 2.0,
-                    y + sn * u * len / 2.0 + cs * v * wid / 2.0,
-                )
-            };
-            let c = [
-                corner(1.0, 1.0),
-                corner(-1.0, 1.0),
-                corner(-1.0, -1.0),
-                corner(1.0, -1.0),
-            ];
-            for k in 0..4 {
-                let (p, q) = (c[k], c[(k + 1) % 4]);
-                let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()).ceil() as usize).max(1);
-                for t in 0..=n {
-                    let f = t as f64 / n as f64;
-                    let (px, py) = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
-                    put(img, px, py, colour);
-                    put(img, px + 1.0, py + 1.0, colour);
-                }
-            }
-            // the front face's middle: a tick toward the heading
-            let (fx, fy) = corner(1.0, 0.0);
-            let (tx, ty) = corner(1.0 + 2.0 / len.max(0.5), 0.0);
-            for t in 0..=4 {
-                let f = t as f64 / 4.0;
-                put(img, fx + f * (tx - fx), fy + f * (ty - fy), colour);
-            }
-        };
     for t in tracks {
         let b = &t.obox;
-        draw_box(&mut img, b.x, b.y, b.heading, b.length, b.width, TRACK);
-        let (px, py) = to_px(b.x, b.y);
+        draw_box(
+            &mut img,
+            [b.x, b.y, b.heading, b.length, b.width],
+            TRACK,
+            (1.0, 1.0),
+            true,
+        );
+        // the id beside the box's right-most corner, outside the box
+        let (px, py) =
+            b.corners()
+                .iter()
+                .map(|c| to_px(c[0], c[1]))
+                .fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |a, p| if p.0 > a.0 { p } else { a },
+                );
         let label = t.id.to_string();
         if px >= 0.0 && py >= 0.0 && px < w && py < h {
             cogrid_grid::render::font::draw_text(
                 &mut img,
-                (px as u32).saturating_add(6),
-                (py as u32).saturating_sub(4),
+                (px as u32).saturating_add(3),
+                (py as u32).saturating_sub(3),
                 &label,
                 TRACK,
                 1,
