@@ -100,17 +100,21 @@ impl Outputs {
     }
 
     /// `static_objects.csv`: the background map's static objects
-    /// (`x,y,cells,min_x,min_y,max_x,max_y,heading,length,width`; ENU m, rad:
-    /// the centre of the fitted box, its cells' extent, the box).
+    /// (`x,y,cells,min_x,min_y,max_x,max_y,box_x,box_y,heading,length,width`;
+    /// ENU m, rad: the mean of the cells' centres, their count and extent,
+    /// then the fitted box).
     pub fn static_objects(&self, objects: &[cogrid_track::StaticBox]) -> Result<(), PipelineError> {
         write_atomic(&self.dir.join("static_objects.csv"), |w| {
-            writeln!(w, "x,y,cells,min_x,min_y,max_x,max_y,heading,length,width")?;
+            writeln!(
+                w,
+                "x,y,cells,min_x,min_y,max_x,max_y,box_x,box_y,heading,length,width"
+            )?;
             for s in objects {
                 let (o, b) = (&s.object, &s.obox);
                 let e = &o.extent;
                 writeln!(
                     w,
-                    "{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3},{:.4},{:.3},{:.3}",
+                    "{:.3},{:.3},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.3},{:.3}",
                     o.x,
                     o.y,
                     o.cells,
@@ -118,6 +122,8 @@ impl Outputs {
                     e.min_y,
                     e.max_x,
                     e.max_y,
+                    b.x,
+                    b.y,
                     b.heading,
                     b.length,
                     b.width

@@ -193,7 +193,19 @@ impl Pipeline {
                 })
                 .collect()
         };
-        let statics: Vec<Object> = static_boxes.iter().map(|s| s.object).collect();
+        // Scored at the boxes' centres when the object level fitted them
+        // (a parked car seen from one side has its cells' mean off centre).
+        let statics: Vec<Object> = static_boxes
+            .iter()
+            .map(|s| match cfg.track.enabled {
+                true => Object {
+                    x: s.obox.x,
+                    y: s.obox.y,
+                    ..s.object
+                },
+                false => s.object,
+            })
+            .collect();
         let static_scores = match truth {
             Some(tr) => Some(crate::scoring::score_statics(
                 &protocol, &statics, tr, frames,

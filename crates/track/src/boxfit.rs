@@ -10,7 +10,8 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-/// Wraps an angle (rad) to (−π, π]. Non-finite input is returned unchanged.
+/// Wraps an angle (rad) to (−π, π] (`cogrid_eval::interpolate::wrap_angle`);
+/// non-finite input is returned unchanged.
 ///
 /// ```
 /// use std::f64::consts::PI;
@@ -22,12 +23,7 @@ pub fn wrap_angle(a: f64) -> f64 {
     if !a.is_finite() {
         return a;
     }
-    let r = a.rem_euclid(2.0 * PI);
-    if r > PI {
-        r - 2.0 * PI
-    } else {
-        r
-    }
+    cogrid_eval::interpolate::wrap_angle(a)
 }
 
 /// Oriented bird's-eye box (ENU m, heading rad in (−π, π], length ≥ width).

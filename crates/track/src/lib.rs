@@ -54,7 +54,6 @@ pub use error::TrackError;
 pub use input::{
     collect_evidence, lattice_cell, CellEvidence, FrameInput, KnownObject, LatticeCell,
 };
-pub use measure::Measurement;
 pub use output::{ObjectClass, TrackRow, Tracks};
 pub use segments::{split_oversized, static_objects, StaticBox};
 pub use tracker::Tracker;

@@ -8,7 +8,7 @@ use cogrid_dst_core::FocalSet;
 use cogrid_eval::Dbscan;
 use cogrid_grid::{CategoricalGrid, GridGeometry};
 
-use crate::boxfit::{fit_box, BoxFitParams};
+use crate::boxfit::{fit_box, wrap_angle, BoxFitParams};
 use crate::input::lattice_cell;
 use crate::{FrameInput, OrientedBox, TrackError};
 
@@ -60,16 +60,6 @@ pub(crate) struct Anchored {
     pub free: [f64; 4],
 }
 
-/// Wraps an angle to (−π, π].
-pub(crate) fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let mut r = a.rem_euclid(t);
-    if r > std::f64::consts::PI {
-        r -= t;
-    }
-    r
-}
-
 impl Measurement {
     /// Builds a measurement from cell centres (with their box when already
     /// fitted); `None` without a cell.
@@ -101,7 +91,7 @@ impl Measurement {
         let f = &self.fit;
         let h = f.heading;
         // The fitted axis nearest to the heading (mod π), then its sign.
-        let d0 = wrap(heading - h).abs();
+        let d0 = wrap_angle(heading - h).abs();
         let d0 = d0.min(std::f64::consts::PI - d0);
         let (mut axis, mut dims, mut free) = if d0 <= std::f64::consts::FRAC_PI_4 {
             (h, [f.length, f.width], self.free)
@@ -113,7 +103,7 @@ impl Measurement {
                 [fr[LEFT], fr[RIGHT], fr[BACK], fr[FRONT]],
             )
         };
-        if wrap(heading - axis).cos() < 0.0 {
+        if wrap_angle(heading - axis).cos() < 0.0 {
             axis += std::f64::consts::PI;
             free = [free[BACK], free[FRONT], free[RIGHT], free[LEFT]];
         }
@@ -141,7 +131,7 @@ impl Measurement {
                 f.y + s * shift[0] + c * shift[1],
             ],
             dims,
-            axis: wrap(axis),
+            axis: wrap_angle(axis),
             grown,
             free,
         }

@@ -147,7 +147,8 @@ fn min_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 /// single objects, with its box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StaticBox {
-    /// The object (centre = the box's centre; cells; the cells' extent, edges included).
+    /// The cluster as eval's object: centre = the mean of its cell centres,
+    /// cell count, the cells' extent (edges included).
     pub object: cogrid_eval::Object,
     /// The box fitted to its cells (ENU m).
     pub obox: OrientedBox,
@@ -201,10 +202,11 @@ pub fn static_objects(
             let fold = |f: fn(f64, f64) -> f64, a: usize, init: f64| {
                 part.iter().map(|p| p[a]).fold(init, f)
             };
+            let n = part.len() as f64;
             out.push(StaticBox {
                 object: cogrid_eval::Object {
-                    x: fit.obox.x,
-                    y: fit.obox.y,
+                    x: part.iter().map(|p| p[0]).sum::<f64>() / n,
+                    y: part.iter().map(|p| p[1]).sum::<f64>() / n,
                     cells: part.len(),
                     extent: cogrid_grid::Extent {
                         min_x: fold(f64::min, 0, f64::INFINITY) - h,

@@ -86,7 +86,7 @@ fn headings(states: &[State], measured_axes: &[Option<f64>], moving: f64) -> Vec
             .flatten()
             .map(|a| a.rem_euclid(std::f64::consts::PI))
             .collect();
-        let a = crate::measure::wrap(median(axes));
+        let a = crate::boxfit::wrap_angle(median(axes));
         return vec![a; n];
     }
     let mut last = None;
@@ -323,7 +323,6 @@ pub(crate) fn smooth_tracks(
                 known: true,
             });
         }
-        let _ = k.key;
     }
     out.rows
         .sort_by(|a, b| a.frame.cmp(&b.frame).then(a.id.cmp(&b.id)));

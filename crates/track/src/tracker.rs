@@ -6,7 +6,8 @@
 
 use cogrid_eval::{assign_costs, Dbscan};
 
-use crate::measure::{clusters, dynamic_cells, evidence_of, split_along, wrap, Measurement};
+use crate::boxfit::wrap_angle;
+use crate::measure::{clusters, dynamic_cells, evidence_of, split_along, Measurement};
 use crate::motion::{ConstantVelocity, Filter, Measurement as Fix};
 use crate::output::{ObjectClass, Tracks};
 use crate::segments::split_oversized;
@@ -418,7 +419,7 @@ impl Tracker {
                     && fit.width < pr.max_pedestrian_width
                     && fit.length > pr.max_pedestrian_width
                 {
-                    let across = wrap(v[1].atan2(v[0]) - fit.heading).sin().abs();
+                    let across = wrap_angle(v[1].atan2(v[0]) - fit.heading).sin().abs();
                     let abreast =
                         speed > self.cfg.moving_speed && across > (60f64).to_radians().sin();
                     standing = speed <= self.cfg.moving_speed && fit.length < STANDING_GROUP_MAX;
