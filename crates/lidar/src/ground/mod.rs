@@ -22,8 +22,14 @@
 //!    reweighting, cells with only obstacles kept below their lowest return, empty
 //!    cells filled from their neighbours.
 //! 5. **Labels**: a point is ground if it is at most `ground_threshold` above the
-//!    ground interpolated (bilinearly over cell centres) below it; its `ground_z` is
-//!    that height.
+//!    ground interpolated (bilinearly over cell centres) below it (and not more
+//!    than `outlier_depth` below it); its `ground_z` is that height.
+//!
+//! Bad input never panics and is never ground: points with a non-finite
+//! coordinate are dropped and counted, returns far below their neighbours
+//! (reflections) are left out of the ground estimate ([`outliers`]), and a
+//! scan with nothing below the sensor is flagged and gets no ground label
+//! ([`GroundReport`]; [`GroundSegmenter::segment_checked`] makes both errors).
 //!
 //! Where the paper leaves a choice open, this implementation uses Gaussian
 //! messages with robust reweighting (continuous heights, a few flops per message)
@@ -51,20 +57,27 @@
 //! ```
 
 pub mod lbp;
+mod outliers;
 mod params;
 pub mod plane;
 pub mod polar;
+mod report;
 pub mod scan;
 mod score;
 
 pub use params::{GroundParams, GroundParamsError};
 pub use plane::GroundPlane;
+pub use report::{GroundError, GroundReport, ImplausibleScan};
 pub use score::{score_semantic_kitti, GroundScore};
 
 use crate::{PointCloud, Segmentation};
 use lbp::{Mrf, MrfParams};
 use polar::{Buckets, PolarGrid, NO_CELL};
 use scan::{CellKind, CellStats, WalkParams};
+
+/// Height (m) above the sensor beyond which a near-field ground is implausible
+/// (a cloud whose origin is on the ground has its ground near 0).
+pub const MAX_GROUND_ABOVE_SENSOR: f32 = 0.2;
 
 /// The ground segmenter. Holds its buffers, so segmenting scan after scan does
 /// not allocate once they have grown.
@@ -91,6 +104,8 @@ pub struct GroundSegmenter {
     plane: Option<GroundPlane>,
     /// Range bins solved in the last scan (up to the farthest return).
     active_bins: usize,
+    report: GroundReport,
+    scratch: [Vec<f32>; 2],
 }
 
 impl GroundSegmenter {
@@ -129,6 +144,8 @@ impl GroundSegmenter {
             hist: Vec::new(),
             plane: None,
             active_bins: 1,
+            report: GroundReport::default(),
+            scratch: Default::default(),
         }
     }
 
@@ -143,12 +160,71 @@ impl GroundSegmenter {
         self.plane
     }
 
+    /// What the last scan's segmentation noticed: dropped non-finite points,
+    /// ignored outliers, an implausible scan (see [`GroundReport`]).
+    pub fn report(&self) -> &GroundReport {
+        &self.report
+    }
+
     /// Segments a scan: per point, ground or not and the estimated ground height
     /// (sensor-frame z) below it. An empty cloud gives an empty result.
+    /// Points with a non-finite coordinate are never ground and get a finite
+    /// `ground_z`; a scan with nothing below the sensor gets no ground label.
+    /// Both are counted in [`report`](Self::report).
     pub fn segment(&mut self, cloud: &PointCloud) -> Segmentation {
         let mut out = Segmentation::default();
         self.segment_into(cloud, &mut out);
         out
+    }
+
+    /// As [`segment`](Self::segment), returning the scan's [`GroundReport`] too.
+    ///
+    /// ```
+    /// use cogrid_lidar::ground::{GroundParams, GroundSegmenter};
+    /// use cogrid_lidar::PointCloud;
+    /// use glam::Vec3;
+    /// // Only points 2 m above the sensor: no ground below it.
+    /// let mut cloud = PointCloud::default();
+    /// for i in 0..2000 {
+    ///     let (a, r) = (i as f32 * 0.01, 3.0 + (i % 50) as f32 * 0.2);
+    ///     cloud.push(Vec3::new(r * a.cos(), r * a.sin(), 2.0), 0.0);
+    /// }
+    /// let mut seg = GroundSegmenter::new(GroundParams::default());
+    /// let (out, report) = seg.segment_with_report(&cloud);
+    /// assert!(report.implausible.is_some());
+    /// assert!(out.ground.iter().all(|&g| !g));
+    /// ```
+    pub fn segment_with_report(&mut self, cloud: &PointCloud) -> (Segmentation, GroundReport) {
+        let out = self.segment(cloud);
+        (out, self.report.clone())
+    }
+
+    /// Strict mode: as [`segment`](Self::segment), but a scan with non-finite
+    /// points or with nothing below the sensor is an error, not a flag.
+    ///
+    /// ```
+    /// use cogrid_lidar::ground::{GroundError, GroundParams, GroundSegmenter};
+    /// use cogrid_lidar::PointCloud;
+    /// use glam::Vec3;
+    /// let mut cloud = PointCloud::default();
+    /// cloud.push(Vec3::new(5.0, f32::INFINITY, -1.7), 0.0);
+    /// let mut seg = GroundSegmenter::new(GroundParams::default());
+    /// let e = seg.segment_checked(&cloud).unwrap_err();
+    /// assert_eq!(e, GroundError::NonFinitePoints { count: 1, points: 1 });
+    /// ```
+    pub fn segment_checked(&mut self, cloud: &PointCloud) -> Result<Segmentation, GroundError> {
+        let out = self.segment(cloud);
+        let r = &self.report;
+        if r.dropped_non_finite > 0 {
+            return Err(GroundError::NonFinitePoints {
+                count: r.dropped_non_finite,
+                points: r.points,
+            });
+        }
+        match r.implausible {
+            Some(why) => Err(GroundError::Implausible(why)),
+            None => Ok(out),
+        }
     }
 
     /// As [`segment`](Self::segment), writing into `out` (its buffers reused).
@@ -156,13 +232,25 @@ impl GroundSegmenter {
         let n = cloud.len();
         out.ground.clear();
         out.ground_z.clear();
+        self.report = GroundReport {
+            points: n,
+            ..GroundReport::default()
+        };
         if n == 0 {
             self.plane = None;
             return;
         }
+        let (mut bad, mut below) = (0, 0);
+        for p in &cloud.xyz {
+            let finite = p.is_finite();
+            bad += usize::from(!finite);
+            below += usize::from(finite && p.z < 0.0);
+        }
+        self.report.dropped_non_finite = bad;
         self.locate(cloud);
         let plane = self.fit_plane();
         self.plane = Some(plane);
+        self.report.implausible = self.check_plausible(plane, below, n - bad);
         // Residual heights above the plane, bucketed by cell (counting sort).
         self.buckets.prefix();
         for (i, p) in cloud.xyz.iter().enumerate() {
@@ -172,6 +260,16 @@ impl GroundSegmenter {
         let prm = &self.params;
         self.stats
             .fill_lows(&self.grid, &self.buckets, &self.buckets.z);
+        let [orig, scratch] = &mut self.scratch;
+        self.report.below_ground_outliers = outliers::drop_deep_returns(
+            &self.grid,
+            &self.buckets,
+            &self.buckets.z,
+            &mut self.stats.lo,
+            prm.outlier_depth,
+            orig,
+            scratch,
+        );
         let walk = WalkParams {
             max_step: prm.max_step,
             tan_slope: prm.max_slope_deg.to_radians().tan(),
@@ -348,21 +446,64 @@ impl GroundSegmenter {
     /// Stage 3: per-point labels.
     fn label(&self, cloud: &PointCloud, plane: GroundPlane, out: &mut Segmentation) {
         let thr = self.params.ground_threshold;
-        out.ground_z.extend(
-            cloud
-                .xyz
-                .iter()
-                .zip(self.u.iter().zip(&self.v))
-                .map(|(p, (&u, &v))| plane.z(p.x, p.y) + self.residual_at(u, v)),
-        );
-        // v ≥ 0 exactly when the range is at least `min_range`.
-        out.ground.extend(
-            cloud
-                .xyz
-                .iter()
-                .zip(out.ground_z.iter().zip(&self.v))
-                .map(|(p, (&gz, &v))| v >= 0.0 && p.z - gz <= thr),
-        );
+        let deep = -self.params.outlier_depth;
+        // Not finite only for a non-finite x or y: the plane's height at the foot.
+        out.ground_z
+            .extend(
+                cloud
+                    .xyz
+                    .iter()
+                    .zip(self.u.iter().zip(&self.v))
+                    .map(|(p, (&u, &v))| {
+                        let gz = plane.z(p.x, p.y) + self.residual_at(u, v);
+                        if gz.is_finite() {
+                            gz
+                        } else {
+                            plane.c
+                        }
+                    }),
+            );
+        if self.report.implausible.is_some() {
+            out.ground.resize(cloud.len(), false);
+            return;
+        }
+        // v ≥ 0 exactly when the range is at least `min_range`; NaN compares false.
+        out.ground
+            .extend(cloud.xyz.iter().zip(out.ground_z.iter().zip(&self.v)).map(
+                |(p, (&gz, &v))| {
+                    let d = p.z - gz;
+                    v >= 0.0 && d <= thr && d >= deep && p.x.is_finite() && p.y.is_finite()
+                },
+            ));
+    }
+
+    /// `Some` when too few points are below the sensor (`below` of the
+    /// `finite` points), fewer than three near-field returns lie on the plane,
+    /// or the plane is more than [`MAX_GROUND_ABOVE_SENSOR`] above the sensor.
+    fn check_plausible(
+        &self,
+        plane: GroundPlane,
+        below: usize,
+        finite: usize,
+    ) -> Option<ImplausibleScan> {
+        let on = self
+            .samples
+            .iter()
+            .filter(|s| (s[2] - plane.z(s[0], s[1])).abs() <= 0.25)
+            .count();
+        let min = self.params.min_below_sensor_fraction;
+        let frac = below as f32 / finite.max(1) as f32;
+        let above = plane.c > MAX_GROUND_ABOVE_SENSOR;
+        (frac < min || on < 3 || above).then_some(ImplausibleScan {
+            below_sensor_fraction: frac,
+            min_below_sensor_fraction: min,
+            near_field_ground_returns: on,
+            ground_z_at_sensor: if self.samples.is_empty() {
+                f32::NAN
+            } else {
+                plane.c
+            },
+        })
     }
 
     /// Estimated ground height (sensor-frame z) at horizontal position `(x, y)`

@@ -50,6 +50,15 @@ pub struct GroundParams {
     /// Largest tilt (degrees) accepted for the near-field plane; beyond it the plane
     /// is taken level. Default 20.
     pub max_tilt_deg: f32,
+    /// Fraction (0–1) of a scan's finite points that must lie below the sensor
+    /// (z < 0), besides some near-field returns on the fitted ground, or the
+    /// scan is implausible (nothing below the sensor): no point is labelled
+    /// ground and [`GroundReport::implausible`] says why. 0 turns the fraction
+    /// test off. A cloud shifted so that its origin is on the ground passes (about
+    /// half its ground is below z = 0). Default 0.01.
+    ///
+    /// [`GroundReport::implausible`]: super::GroundReport::implausible
+    pub min_below_sensor_fraction: f32,
 
     // --- stage 1: gradient along vertical scans ------------------------------
     /// Height difference (m) allowed between consecutive ground groups of a vertical
@@ -70,6 +79,12 @@ pub struct GroundParams {
     /// ground candidates; their mean is the group's measured ground height.
     /// Default 0.15.
     pub candidate_band: f32,
+    /// A return more than this far (m) below the median lowest return of the
+    /// neighbouring cells is an isolated outlier (a reflection seen through the
+    /// road): it is left out of its cell's lowest return, so it neither makes
+    /// the cell an obstacle nor pulls the ground down as an upper bound. Points
+    /// this far below the estimated ground are not labelled ground. Default 2.
+    pub outlier_depth: f32,
 
     // --- stage 2: Markov random field, loopy belief propagation -------------
     /// Weight of a cell's measured ground height per candidate point (1/m²),
@@ -115,11 +130,13 @@ impl Default for GroundParams {
             sensor_height: None,
             near_field_radius: 15.0,
             max_tilt_deg: 20.0,
+            min_below_sensor_fraction: 0.01,
             max_step: 0.2,
             max_slope_deg: 5.0,
             max_plane_deviation_deg: 8.0,
             slope_smoothing: 0.3,
             candidate_band: 0.15,
+            outlier_depth: 2.0,
             data_weight: 4.0,
             saturation_points: 8,
             smoothness: 1.0,
@@ -182,11 +199,13 @@ impl GroundParams {
             sensor_height,
             near_field_radius,
             max_tilt_deg,
+            min_below_sensor_fraction,
             max_step,
             max_slope_deg,
             max_plane_deviation_deg,
             slope_smoothing,
             candidate_band,
+            outlier_depth,
             data_weight,
             saturation_points,
             smoothness,
@@ -229,6 +248,11 @@ impl GroundParams {
             sensor_height: self.sensor_height.filter(|h| h.is_finite()),
             near_field_radius: pos(self.near_field_radius, d.near_field_radius),
             max_tilt_deg: nonneg(self.max_tilt_deg, d.max_tilt_deg).min(60.0),
+            min_below_sensor_fraction: nonneg(
+                self.min_below_sensor_fraction,
+                d.min_below_sensor_fraction,
+            )
+            .min(1.0),
             max_step: nonneg(self.max_step, d.max_step),
             max_slope_deg: nonneg(self.max_slope_deg, d.max_slope_deg).min(80.0),
             max_plane_deviation_deg: nonneg(
@@ -238,6 +262,7 @@ impl GroundParams {
             .min(80.0),
             slope_smoothing: nonneg(self.slope_smoothing, d.slope_smoothing).min(1.0),
             candidate_band: nonneg(self.candidate_band, d.candidate_band),
+            outlier_depth: pos(self.outlier_depth, d.outlier_depth),
             data_weight: pos(self.data_weight, d.data_weight),
             saturation_points: self.saturation_points.max(1),
             smoothness: nonneg(self.smoothness, d.smoothness),

@@ -41,7 +41,7 @@ pub(crate) struct WalkParams {
 /// Robust lowest value of `z`: the lowest, or the second lowest when there are
 /// at least three values (one stray low return tolerated).
 #[inline]
-fn robust_low(z: &[f32]) -> f32 {
+pub(crate) fn robust_low(z: &[f32]) -> f32 {
     let (mut a, mut b) = (f32::INFINITY, f32::INFINITY);
     for &v in z {
         // Plain compares (no NaN handling needed: heights are finite here).
