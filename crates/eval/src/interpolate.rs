@@ -56,11 +56,33 @@ pub fn lerp_box(a: &TruthBox, b: &TruthBox, w: f64) -> TruthBox {
     }
 }
 
+/// Checks that every number of every key is finite, naming the key by its
+/// index in `keys` (and its id and frame).
+fn check_keys(keys: &[TruthBox]) -> Result<(), EvalError> {
+    for (i, k) in keys.iter().enumerate() {
+        let fields = [
+            ("time", k.time),
+            ("x", k.x),
+            ("y", k.y),
+            ("heading", k.heading),
+            ("length", k.length),
+            ("width", k.width),
+        ];
+        for (name, v) in fields {
+            crate::error::finite(v, || {
+                format!("{name} of key {i} (id {}, frame {})", k.id, k.frame)
+            })?;
+        }
+    }
+    Ok(())
+}
+
 /// Key boxes grouped by id, sorted by `param`, checked for duplicates.
 fn tracks(
     keys: &[TruthBox],
     param: impl Fn(&TruthBox) -> f64,
 ) -> Result<BTreeMap<u64, Vec<&TruthBox>>, EvalError> {
+    check_keys(keys)?;
     let mut by_id: BTreeMap<u64, Vec<&TruthBox>> = BTreeMap::new();
     for k in keys {
         by_id.entry(k.id).or_default().push(k);
@@ -80,39 +102,52 @@ fn tracks(
     Ok(by_id)
 }
 
-/// The box of one track at parameter `t`, if `t` is within its key range
-/// (widened by `tol`); a `t` within `tol` of a key takes that key's box.
+/// The box of one track at a finite parameter `t`: the nearest key's if it is
+/// within `tol` of `t` (the earlier key on a tie), else the interpolation
+/// between the keys bracketing `t`, else (outside the key range) `None`.
+///
+/// The nearest key, not the first within `tol`: keys closer together than
+/// `tol` each keep their own box at their own time.
 fn at(
     track: &[&TruthBox],
     t: f64,
     param: &impl Fn(&TruthBox) -> f64,
     tol: f64,
 ) -> Option<TruthBox> {
-    let first = param(track.first()?);
-    let last = param(track.last()?);
-    if t < first - tol || t > last + tol {
-        return None;
+    // track[j - 1] < t ≤ track[j]
+    let j = track.partition_point(|k| param(k) < t);
+    let before = j.checked_sub(1).map(|i| (track[i], t - param(track[i])));
+    let after = track.get(j).map(|k| (*k, param(k) - t));
+    let nearest = match (before, after) {
+        (Some(b), Some(a)) => Some(if a.1 < b.1 { a } else { b }),
+        (b, a) => b.or(a),
+    };
+    if let Some((k, d)) = nearest {
+        if d <= tol {
+            return Some(k.clone());
+        }
     }
-    let t = t.clamp(first, last);
-    // first key with param ≥ t − tol
-    let j = track.partition_point(|k| param(k) < t - tol);
-    if j < track.len() && (param(track[j]) - t).abs() <= tol {
-        return Some(track[j].clone());
+    let ((a, _), (b, _)) = (before?, after?);
+    let (ta, tb) = (param(a), param(b));
+    let mut w = (t - ta) / (tb - ta);
+    if !w.is_finite() {
+        // keys more than f64::MAX apart: the same ratio on halves
+        w = (t / 2.0 - ta / 2.0) / (tb / 2.0 - ta / 2.0);
     }
-    // No key within tol: first < t − tol and last > t + tol, so 0 < j < len.
-    let (a, b) = (track[j - 1], track[j]);
-    let w = (t - param(a)) / (param(b) - param(a));
     Some(lerp_box(a, b, w))
 }
 
 /// Frame times within this many seconds of a key frame's time are that key
-/// frame ([`interpolate_times`]): times computed in two places (a clock's
-/// ticks, a text file) differ in their last bits.
+/// frame ([`interpolate_times`]; the nearest key when several are): times
+/// computed in two places (a clock's ticks, a text file) differ in their last
+/// bits.
 pub const TIME_TOLERANCE: f64 = 1e-6;
 
 /// Interpolates key-frame boxes to the given frames, by frame index.
 ///
-/// Output boxes carry the target frame and an interpolated time.
+/// Output boxes carry the target frame and an interpolated time. Errors on a
+/// non-finite number in a key (naming the key's index) and on two keys of one
+/// object at one frame.
 ///
 /// ```
 /// use cogrid_eval::interpolate::interpolate_frames;
@@ -145,8 +180,12 @@ pub fn interpolate_frames(
 ///
 /// Output boxes carry the target frame and time. A frame time within
 /// [`TIME_TOLERANCE`] of a key's time takes the key's box (so the last key
-/// frame is not lost to rounding); beyond the first and last keys there is no
-/// extrapolation. Errors on a non-finite time.
+/// frame is not lost to rounding); of several keys within the tolerance, the
+/// nearest (so keys closer together than the tolerance each keep their own
+/// box at their own time). Beyond the first and last keys there is no
+/// extrapolation. Errors on a non-finite frame time, on a non-finite number in
+/// a key (naming the key's index, id and frame) and on two keys of one object
+/// at one time or frame.
 ///
 /// ```
 /// use cogrid_eval::interpolate::interpolate_times;
