@@ -39,6 +39,14 @@
 //! interval unless it has gaps wider than the run), and segments are joined
 //! across rows with a union–find. Time `O(n · (2r + 1))` at worst, about
 //! `O(n + segments · r)` for solid blobs, plus the box size on the dense path.
+//!
+//! Cells so far apart that the padded box holds more than `i64::MAX` keys
+//! (the two ends of a lattice as wide as `usize`) are squeezed first: on each
+//! axis, gaps wider than `r + 1` between distinct coordinates shrink to
+//! `r + 1`. That keeps every difference within `r` and every difference
+//! beyond `r` beyond it, and the row-major order, so the clustering is the
+//! same; the result names the original cells. Only an input of billions of
+//! cells could still not fit, and gets an error.
 
 use cogrid_grid::{GridGeometry, Raster};
 
@@ -300,7 +308,9 @@ struct Frame {
 }
 
 impl Frame {
-    fn new(cells: &[(usize, usize)], r: usize) -> Frame {
+    /// The frame of `cells`, or `None` when its padded box holds more than
+    /// `i64::MAX` keys (the keys and their row offsets are `i64` arithmetic).
+    fn new(cells: &[(usize, usize)], r: usize) -> Option<Frame> {
         let (mut c0, mut r0, mut c1, mut r1) = (usize::MAX, usize::MAX, 0, 0);
         for &(c, row) in cells {
             c0 = c0.min(c);
@@ -311,15 +321,17 @@ impl Frame {
         if cells.is_empty() {
             (c0, r0) = (0, 0);
         }
-        let wp = (c1 - c0 + 1 + 2 * r) as u64;
-        let hp = (r1 - r0 + 1 + 2 * r) as u64;
-        Frame {
+        // padded sides in u128: c1 − c0 + 1 + 2r overflows u64 at the lattice's ends
+        let side = |lo: usize, hi: usize| (hi - lo) as u128 + 1 + 2 * r as u128;
+        let (wp, hp) = (side(c0, c1), side(r0, r1));
+        let area = wp.checked_mul(hp).filter(|&a| a <= i64::MAX as u128)?;
+        Some(Frame {
             c0,
             r0,
             r,
-            wp,
-            area: wp * hp,
-        }
+            wp: wp as u64,
+            area: area as u64,
+        })
     }
 
     #[inline]
@@ -334,6 +346,44 @@ impl Frame {
             (key % self.wp - r) as usize + self.c0,
             (key / self.wp - r) as usize + self.r0,
         )
+    }
+}
+
+/// One axis squeezed: gaps wider than `r + 1` between the distinct
+/// coordinates shrink to `r + 1`. Pairs within `r` keep their difference,
+/// pairs beyond `r` stay beyond it (never neighbours either way), and the
+/// order is kept, so DBSCAN on the squeezed cells is DBSCAN on the cells.
+struct Squeeze {
+    /// The distinct coordinates, increasing.
+    from: Vec<usize>,
+    /// Their squeezed values, increasing.
+    to: Vec<usize>,
+}
+
+impl Squeeze {
+    fn new(mut values: Vec<usize>, r: usize) -> Squeeze {
+        values.sort_unstable();
+        values.dedup();
+        let step = r.saturating_add(1);
+        let mut to = Vec::with_capacity(values.len());
+        for (i, &v) in values.iter().enumerate() {
+            to.push(match i {
+                0 => 0,
+                _ => to[i - 1] + (v - values[i - 1]).min(step),
+            });
+        }
+        Squeeze { from: values, to }
+    }
+
+    fn forward(&self, v: usize) -> usize {
+        self.to[self
+            .from
+            .binary_search(&v)
+            .expect("a coordinate of the cells")]
+    }
+
+    fn back(&self, v: usize) -> usize {
+        self.from[self.to.binary_search(&v).expect("a squeezed coordinate")]
     }
 }
 
@@ -373,7 +423,7 @@ impl Dbscan {
                 height: geometry.height,
             });
         }
-        Ok(self.run(*geometry, cells))
+        self.run(*geometry, cells)
     }
 
     /// Clusters the cells of `raster` whose value satisfies `select`.
@@ -407,7 +457,7 @@ impl Dbscan {
                 }
             }
         }
-        Ok(self.run(*raster.geometry(), &cells))
+        self.run(*raster.geometry(), &cells)
     }
 
     /// Checks that the disk of radius `eps` on this lattice is of a usable size.
@@ -432,12 +482,45 @@ impl Dbscan {
         Ok(())
     }
 
-    /// The algorithm proper, on cells known to be inside the grid.
-    fn run(&self, geometry: GridGeometry, cells: &[(usize, usize)]) -> Clustering {
+    /// The algorithm on cells known to be inside the grid. Cells spread
+    /// beyond 64-bit keys (the lattice's far ends) are squeezed first.
+    fn run(
+        &self,
+        geometry: GridGeometry,
+        cells: &[(usize, usize)],
+    ) -> Result<Clustering, EvalError> {
+        let r = Disk::new(self.eps, geometry.resolution).r;
+        if let Some(frame) = Frame::new(cells, r) {
+            return Ok(self.run_in(geometry, cells, frame));
+        }
+        let cols = Squeeze::new(cells.iter().map(|c| c.0).collect(), r);
+        let rows = Squeeze::new(cells.iter().map(|c| c.1).collect(), r);
+        let squeezed: Vec<(usize, usize)> = cells
+            .iter()
+            .map(|&(c, row)| (cols.forward(c), rows.forward(row)))
+            .collect();
+        let frame = Frame::new(&squeezed, r).ok_or_else(|| {
+            EvalError::param(
+                "cells",
+                format!(
+                    "{} cells at eps {} m are too many and too spread out for 63-bit keys",
+                    cells.len(),
+                    self.eps
+                ),
+            )
+        })?;
+        let mut out = self.run_in(geometry, &squeezed, frame);
+        for cell in &mut out.cells {
+            *cell = (cols.back(cell.0), rows.back(cell.1));
+        }
+        Ok(out)
+    }
+
+    /// The algorithm proper, on cells whose padded box `frame` holds.
+    fn run_in(&self, geometry: GridGeometry, cells: &[(usize, usize)], frame: Frame) -> Clustering {
         let disk = Disk::new(self.eps, geometry.resolution);
         let r = disk.r;
         let rows = 2 * r + 1;
-        let frame = Frame::new(cells, r);
         let wp = frame.wp;
         let dense = frame.area <= DENSE_CELLS_PER_POINT * cells.len() as u64 + (1 << 16);
 
