@@ -30,7 +30,9 @@ use crate::EvalError;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gate {
-    /// Gate distance in metres (`≥ 0`; `f64::INFINITY` means no gate).
+    /// Gate distance in metres: finite and `> 0` for every metric
+    /// ([`Gate::validate`]); the assignment alone also takes `0` and
+    /// `f64::INFINITY` (no gate).
     pub distance: f64,
     /// `true`: pairs at exactly `distance` are allowed (`d ≤ gate`); `false`: `d < gate`.
     pub inclusive: bool,
@@ -55,12 +57,40 @@ impl Gate {
         }
     }
 
-    /// Checks the distance: not NaN, `≥ 0`.
+    /// Checks that every metric of this crate takes the gate: the distance
+    /// must be finite and `> 0`. [`hota()`](crate::hota) needs it (its
+    /// similarity is `1 − d / gate`), so a gate checked here at the start of
+    /// a run cannot fail at its end. The assignment alone ([`assign`],
+    /// [`clear_mot()`](crate::clear_mot), [`identity()`](crate::identity),
+    /// [`DetectionAccumulator`](crate::DetectionAccumulator)) also takes `0`
+    /// and `+∞` (no gate).
+    ///
+    /// ```
+    /// use cogrid_eval::Gate;
+    /// assert!(Gate::new(2.0).validate().is_ok());
+    /// for bad in [0.0, f64::INFINITY, f64::NAN, -1.0] {
+    ///     assert!(Gate::new(bad).validate().is_err());
+    /// }
+    /// ```
     pub fn validate(&self) -> Result<(), EvalError> {
+        if !(self.distance.is_finite() && self.distance > 0.0) {
+            return Err(EvalError::param(
+                "gate",
+                format!(
+                    "{} m (must be finite and > 0 metres: HOTA's similarity 1 − d / gate needs it)",
+                    self.distance
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The assignment's own check: not NaN, `≥ 0` (`+∞` is no gate).
+    pub(crate) fn validate_matching(&self) -> Result<(), EvalError> {
         if self.distance.is_nan() || self.distance < 0.0 {
             return Err(EvalError::param(
                 "gate",
-                format!("{} (must be ≥ 0 metres, or infinite)", self.distance),
+                format!("{} m (must be ≥ 0 metres, or infinite)", self.distance),
             ));
         }
         Ok(())
@@ -139,7 +169,7 @@ pub fn assign(
     detections: &[[f64; 2]],
     gate: Gate,
 ) -> Result<Assignment, EvalError> {
-    gate.validate()?;
+    gate.validate_matching()?;
     check_points(truth, "truth", None)?;
     check_points(detections, "detection", None)?;
     let pairs = gated_matching(truth.len(), detections.len(), |i, j| {

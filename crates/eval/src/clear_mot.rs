@@ -91,7 +91,7 @@ struct ObjectHistory {
 /// assert_eq!(m.motp, Some(0.5));
 /// ```
 pub fn clear_mot(frames: &[TrackingFrame], gate: Gate) -> Result<ClearMot, EvalError> {
-    gate.validate()?;
+    gate.validate_matching()?;
     validate(frames)?;
     let mut mapping: HashMap<u64, u64> = HashMap::new();
     let mut history: HashMap<u64, ObjectHistory> = HashMap::new();

@@ -145,7 +145,7 @@ pub struct DetectionAccumulator {
 impl DetectionAccumulator {
     /// An empty accumulator; errors on a bad gate.
     pub fn new(gate: Gate) -> Result<Self, EvalError> {
-        gate.validate()?;
+        gate.validate_matching()?;
         Ok(DetectionAccumulator {
             gate,
             rows: Vec::new(),

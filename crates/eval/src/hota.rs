@@ -87,7 +87,7 @@ pub struct HotaAlpha {
 
 /// HOTA over frames (strictly increasing), with `S = max(0, 1 − d / gate)`.
 ///
-/// `gate` is in metres, finite and `> 0`.
+/// `gate` is in metres, finite and `> 0` (what [`Gate::validate`](crate::Gate::validate) checks).
 ///
 /// ```
 /// use cogrid_eval::{hota, Tracked, TrackingFrame};
@@ -101,12 +101,8 @@ pub struct HotaAlpha {
 /// assert!((h.hota - 13.0 / 19.0).abs() < 1e-12);
 /// ```
 pub fn hota(frames: &[TrackingFrame], gate: f64) -> Result<Hota, EvalError> {
-    if !(gate.is_finite() && gate > 0.0) {
-        return Err(EvalError::param(
-            "gate",
-            format!("{gate} (HOTA needs a finite gate > 0 metres)"),
-        ));
-    }
+    // one check for HOTA and `Gate::validate`: a validated gate passes here
+    crate::Gate::new(gate).validate()?;
     validate(frames)?;
     let sim = |d: f64| (1.0 - d / gate).max(0.0);
     let eps = f64::EPSILON;

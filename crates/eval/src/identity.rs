@@ -48,7 +48,7 @@ pub struct Identity {
 /// assert_eq!(m.idf1, Some(0.75));
 /// ```
 pub fn identity(frames: &[TrackingFrame], gate: Gate) -> Result<Identity, EvalError> {
-    gate.validate()?;
+    gate.validate_matching()?;
     validate(frames)?;
     let mut gt: BTreeMap<u64, usize> = BTreeMap::new();
     let mut hy: BTreeMap<u64, usize> = BTreeMap::new();
