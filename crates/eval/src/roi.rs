@@ -2,9 +2,10 @@
 //! filter that keeps objects and ground truth inside it.
 //!
 //! File format (JSON): `{"polygon": [[x, y], [x, y], ...]}`, at least three
-//! vertices, not closed (the last vertex joins the first; a repeated first
-//! vertex at the end is accepted and dropped). The polygon may be concave; it
-//! must not cross itself (not checked: the even–odd rule is used).
+//! distinct vertices enclosing some area, not closed (the last vertex joins
+//! the first; a repeated first vertex at the end is accepted and dropped). The
+//! polygon may be concave; it must not cross itself (not checked: the
+//! even–odd rule is used). A leading UTF-8 byte-order mark is skipped.
 //! Points on an edge or a vertex (within [`BOUNDARY_TOLERANCE`] metres)
 //! count as inside.
 
@@ -47,7 +48,18 @@ pub enum RoiMode {
 }
 
 impl Roi {
-    /// A polygon; errors on fewer than three distinct vertices or a non-finite coordinate.
+    /// A polygon; errors on a non-finite coordinate, fewer than three distinct
+    /// vertices, or no area (all vertices on one line, within the rounding of
+    /// their coordinates). A closing vertex equal to the first is dropped;
+    /// other repeated vertices are kept.
+    ///
+    /// ```
+    /// use cogrid_eval::Roi;
+    /// let (a, b) = ([0.0, 0.0], [1.0, 0.0]);
+    /// assert!(Roi::new(vec![a, b, a, b]).is_err()); // two distinct vertices
+    /// assert!(Roi::new(vec![a, b, [2.0, 0.0]]).is_err()); // no area
+    /// assert!(Roi::new(vec![a, b, [1.0, 1.0]]).is_ok());
+    /// ```
     pub fn new(mut polygon: Vec<[f64; 2]>) -> Result<Roi, EvalError> {
         let bad = |reason: String| EvalError::BadRoi { path: None, reason };
         for (i, p) in polygon.iter().enumerate() {
@@ -63,7 +75,21 @@ impl Roi {
         }
         if polygon.len() < 3 {
             return Err(bad(format!(
-                "{} vertices, a polygon needs at least 3",
+                "{} vertices, a polygon needs at least 3 distinct ones",
+                polygon.len()
+            )));
+        }
+        let distinct = distinct_vertices(&polygon);
+        if distinct < 3 {
+            return Err(bad(format!(
+                "{} distinct vertices among {}, a polygon needs at least 3",
+                distinct,
+                polygon.len()
+            )));
+        }
+        if !has_area(&polygon) {
+            return Err(bad(format!(
+                "the {} vertices enclose no area (they lie on one line)",
                 polygon.len()
             )));
         }
@@ -83,8 +109,9 @@ impl Roi {
         })
     }
 
-    /// Parses `{"polygon": [[x, y], ...]}`.
+    /// Parses `{"polygon": [[x, y], ...]}` (a leading byte-order mark is skipped).
     pub fn parse(text: &str) -> Result<Roi, EvalError> {
+        let text = crate::error::strip_bom(text);
         let f: RoiFile = serde_json::from_str(text).map_err(|e| EvalError::BadRoi {
             path: None,
             reason: e.to_string(),
@@ -143,4 +170,48 @@ fn segment_distance(px: f64, py: f64, ax: f64, ay: f64, bx: f64, by: f64) -> f64
         0.0
     };
     ((px - ax - t * dx).powi(2) + (py - ay - t * dy).powi(2)).sqrt()
+}
+
+/// Number of distinct vertices (`-0.0` and `0.0` are one coordinate).
+fn distinct_vertices(polygon: &[[f64; 2]]) -> usize {
+    let mut v: Vec<[u64; 2]> = polygon
+        .iter()
+        .map(|p| p.map(|c| (c + 0.0).to_bits()))
+        .collect();
+    v.sort_unstable();
+    v.dedup();
+    v.len()
+}
+
+/// `true` if the shoelace area is above the rounding of the coordinates.
+///
+/// Computed on coordinates scaled by the largest magnitude `m` (so nothing
+/// overflows) relative to the first vertex. With `e` the larger side of the
+/// bounding box, twice the area must exceed `64 ε · e · m` (the area a
+/// rounding of each coordinate can create) and `1e-12 · e²` (a sliver).
+/// A self-crossing polygon whose lobes cancel has no area by this measure.
+fn has_area(polygon: &[[f64; 2]]) -> bool {
+    let m = polygon
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0f64, |m, c| m.max(c.abs()));
+    let s = |p: &[f64; 2]| [p[0] / m, p[1] / m];
+    let o = s(&polygon[0]);
+    let rel = |p: &[f64; 2]| {
+        let q = s(p);
+        [q[0] - o[0], q[1] - o[1]]
+    };
+    let mut twice = 0.0;
+    let (mut lo, mut hi) = ([0.0f64; 2], [0.0f64; 2]);
+    for i in 0..polygon.len() {
+        let a = rel(&polygon[i]);
+        let b = rel(&polygon[(i + 1) % polygon.len()]);
+        twice += a[0] * b[1] - a[1] * b[0];
+        for k in 0..2 {
+            lo[k] = lo[k].min(a[k]);
+            hi[k] = hi[k].max(a[k]);
+        }
+    }
+    let e = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    twice.abs() > (64.0 * f64::EPSILON * e).max(1e-12 * e * e)
 }
