@@ -64,8 +64,8 @@ pub enum EvalError {
         /// The frame.
         frame: u64,
     },
-    /// A file could not be read.
-    #[error("cannot read {path}: {source}")]
+    /// A file could not be read (the reason is the source).
+    #[error("cannot read {path}")]
     Io {
         /// The file.
         path: PathBuf,
@@ -82,6 +82,29 @@ pub enum EvalError {
         /// What is wrong.
         message: String,
     },
+    /// A box of a JSON truth file is unusable. JSON has no line per box: the
+    /// box is named by its index in the list (and its frame and id when it
+    /// has them).
+    ///
+    /// ```
+    /// use cogrid_eval::{truth::parse_json, EvalError};
+    /// let e = parse_json(r#"[{"frame": 1, "id": 3, "x": "left"}]"#, "t.json".as_ref()).unwrap_err();
+    /// assert!(matches!(e, EvalError::BadBox { index: 0, frame: Some(1), id: Some(3), .. }));
+    /// assert_eq!(e.to_string(), "t.json: box 0 (frame 1, id 3): missing field `time`");
+    /// ```
+    #[error("{}: box {index}{}: {problem}", path.display(), box_names(*frame, *id))]
+    BadBox {
+        /// The file (or the name given to in-memory text).
+        path: PathBuf,
+        /// 0-based index of the box in the file's list.
+        index: usize,
+        /// The box's frame, if it has a readable one.
+        frame: Option<u64>,
+        /// The box's id, if it has a readable one.
+        id: Option<u64>,
+        /// What is wrong, naming the field (e.g. "missing field `time`").
+        problem: String,
+    },
     /// A region of interest is not a usable polygon.
     #[error("bad region of interest{}: {reason}", path.as_ref().map(|p| format!(" in {}", p.display())).unwrap_or_default())]
     BadRoi {
@@ -90,6 +113,16 @@ pub enum EvalError {
         /// Why it was rejected.
         reason: String,
     },
+}
+
+/// " (frame 3, id 7)", " (frame 3)", " (id 7)" or "".
+fn box_names(frame: Option<u64>, id: Option<u64>) -> String {
+    match (frame, id) {
+        (Some(f), Some(i)) => format!(" (frame {f}, id {i})"),
+        (Some(f), None) => format!(" (frame {f})"),
+        (None, Some(i)) => format!(" (id {i})"),
+        (None, None) => String::new(),
+    }
 }
 
 impl EvalError {
@@ -113,10 +146,19 @@ pub(crate) fn finite(value: f64, what: impl FnOnce() -> String) -> Result<f64, E
     }
 }
 
-/// Reads a whole text file, naming it in the error.
+/// Reads a whole text file, naming it in the error (the parsers skip a
+/// leading byte-order mark: [`strip_bom`]).
 pub(crate) fn read_text(path: &Path) -> Result<String, EvalError> {
     std::fs::read_to_string(path).map_err(|source| EvalError::Io {
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// The UTF-8 byte-order mark some editors write at the start of a file.
+const BOM: char = '\u{feff}';
+
+/// The text without a leading byte-order mark.
+pub(crate) fn strip_bom(text: &str) -> &str {
+    text.strip_prefix(BOM).unwrap_or(text)
 }

@@ -25,6 +25,7 @@ mod error;
 mod hota;
 mod identity;
 pub mod interpolate;
+mod json_box;
 mod objects;
 mod protocol;
 mod roi;

@@ -17,11 +17,12 @@
 //! `{"boxes": [...]}`. `moving` is a JSON boolean there.
 //!
 //! Every number is checked finite and sizes non-negative; errors name the file
-//! and line.
+//! and line (for JSON, the box's index, frame and id, and the field). A leading
+//! UTF-8 byte-order mark is skipped.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::error::read_text;
+use crate::error::{read_text, strip_bom};
 use crate::EvalError;
 
 /// A bird's-eye ground-truth box at one frame.
@@ -108,7 +109,7 @@ fn parse_err(path: &Path, line: usize, message: impl Into<String>) -> EvalError 
     }
 }
 
-const COLUMNS: [&str; 10] = [
+pub(crate) const COLUMNS: [&str; 10] = [
     "frame", "time", "id", "class", "x", "y", "heading", "length", "width", "moving",
 ];
 
@@ -206,7 +207,7 @@ fn records<'a>(
     path: &'a Path,
     wanted: &'a [&'a str],
 ) -> Result<Vec<Record<'a>>, EvalError> {
-    let mut lines = text
+    let mut lines = strip_bom(text)
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))
@@ -350,22 +351,31 @@ pub fn read_json(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
 }
 
 /// Parses JSON text; `path` only names the source in errors.
+///
+/// A box that cannot be read is named by its index in the list, its frame and
+/// id when it has them, and the field at fault:
+///
+/// ```
+/// use cogrid_eval::truth::parse_json;
+/// let text = r#"[{"frame": 4, "id": 2, "class": "car", "x": 1, "y": 2,
+///                 "heading": 0, "length": 4, "width": 2, "moving": true}]"#;
+/// let e = parse_json(text, "keyframes.json".as_ref()).unwrap_err();
+/// assert_eq!(e.to_string(), "keyframes.json: box 0 (frame 4, id 2): missing field `time`");
+/// ```
 pub fn parse_json(text: &str, path: &Path) -> Result<Vec<TruthBox>, EvalError> {
-    let parsed: JsonBoxes = serde_json::from_str(text).map_err(|e| EvalError::Parse {
-        path: PathBuf::from(path),
-        line: e.line(),
-        message: e.to_string(),
-    })?;
-    let boxes = match parsed {
-        JsonBoxes::List(b) | JsonBoxes::Wrapped { boxes: b } => b,
+    let text = strip_bom(text);
+    let boxes = match serde_json::from_str::<JsonBoxes>(text) {
+        Ok(JsonBoxes::List(b) | JsonBoxes::Wrapped { boxes: b }) => b,
+        Err(e) => return Err(crate::json_box::diagnose(text, path, e)),
     };
     for (i, b) in boxes.iter().enumerate() {
-        // JSON has no line per box: name the box by its index instead
         b.check(path, 0).map_err(|e| match e {
-            EvalError::Parse { path, message, .. } => EvalError::Parse {
+            EvalError::Parse { path, message, .. } => EvalError::BadBox {
                 path,
-                line: 0,
-                message: format!("box {i}: {message}"),
+                index: i,
+                frame: Some(b.frame),
+                id: Some(b.id),
+                problem: message,
             },
             other => other,
         })?;
