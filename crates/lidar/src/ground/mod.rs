@@ -15,8 +15,9 @@
 //! 3. **Vertical scans** ([`scan`]): each sector is walked outward; the lowest
 //!    return of a cell is ground if its height difference and gradient from the
 //!    previous ground group are small (`max_step`, `max_slope_deg`, following the
-//!    running slope of the scan). Returns near a ground cell's low are its
-//!    ground candidates.
+//!    running slope of the scan), or if the next cells confirm a bend of the
+//!    ground there (`max_bend_deg`, `bend_confirm_cells`). Returns near a ground
+//!    cell's low are its ground candidates.
 //! 4. **MRF + loopy belief propagation** ([`lbp`]): cell ground heights from the
 //!    candidates, smoothed over neighbouring cells, outliers and steps handled by
 //!    reweighting, cells with only obstacles kept below their lowest return, empty
@@ -67,17 +68,13 @@ mod score;
 
 pub use params::{GroundParams, GroundParamsError};
 pub use plane::GroundPlane;
-pub use report::{GroundError, GroundReport, ImplausibleScan};
+pub use report::{GroundError, GroundReport, ImplausibleScan, MAX_GROUND_ABOVE_SENSOR};
 pub use score::{score_semantic_kitti, GroundScore};
 
 use crate::{PointCloud, Segmentation};
 use lbp::{Mrf, MrfParams};
 use polar::{Buckets, PolarGrid, NO_CELL};
 use scan::{CellKind, CellStats, WalkParams};
-
-/// Height (m) above the sensor beyond which a near-field ground is implausible
-/// (a cloud whose origin is on the ground has its ground near 0).
-pub const MAX_GROUND_ABOVE_SENSOR: f32 = 0.2;
 
 /// The ground segmenter. Holds its buffers, so segmenting scan after scan does
 /// not allocate once they have grown.
@@ -160,12 +157,6 @@ impl GroundSegmenter {
         self.plane
     }
 
-    /// What the last scan's segmentation noticed: dropped non-finite points,
-    /// ignored outliers, an implausible scan (see [`GroundReport`]).
-    pub fn report(&self) -> &GroundReport {
-        &self.report
-    }
-
     /// Segments a scan: per point, ground or not and the estimated ground height
     /// (sensor-frame z) below it. An empty cloud gives an empty result.
     /// Points with a non-finite coordinate are never ground and get a finite
@@ -175,56 +166,6 @@ impl GroundSegmenter {
         let mut out = Segmentation::default();
         self.segment_into(cloud, &mut out);
         out
-    }
-
-    /// As [`segment`](Self::segment), returning the scan's [`GroundReport`] too.
-    ///
-    /// ```
-    /// use cogrid_lidar::ground::{GroundParams, GroundSegmenter};
-    /// use cogrid_lidar::PointCloud;
-    /// use glam::Vec3;
-    /// // Only points 2 m above the sensor: no ground below it.
-    /// let mut cloud = PointCloud::default();
-    /// for i in 0..2000 {
-    ///     let (a, r) = (i as f32 * 0.01, 3.0 + (i % 50) as f32 * 0.2);
-    ///     cloud.push(Vec3::new(r * a.cos(), r * a.sin(), 2.0), 0.0);
-    /// }
-    /// let mut seg = GroundSegmenter::new(GroundParams::default());
-    /// let (out, report) = seg.segment_with_report(&cloud);
-    /// assert!(report.implausible.is_some());
-    /// assert!(out.ground.iter().all(|&g| !g));
-    /// ```
-    pub fn segment_with_report(&mut self, cloud: &PointCloud) -> (Segmentation, GroundReport) {
-        let out = self.segment(cloud);
-        (out, self.report.clone())
-    }
-
-    /// Strict mode: as [`segment`](Self::segment), but a scan with non-finite
-    /// points or with nothing below the sensor is an error, not a flag.
-    ///
-    /// ```
-    /// use cogrid_lidar::ground::{GroundError, GroundParams, GroundSegmenter};
-    /// use cogrid_lidar::PointCloud;
-    /// use glam::Vec3;
-    /// let mut cloud = PointCloud::default();
-    /// cloud.push(Vec3::new(5.0, f32::INFINITY, -1.7), 0.0);
-    /// let mut seg = GroundSegmenter::new(GroundParams::default());
-    /// let e = seg.segment_checked(&cloud).unwrap_err();
-    /// assert_eq!(e, GroundError::NonFinitePoints { count: 1, points: 1 });
-    /// ```
-    pub fn segment_checked(&mut self, cloud: &PointCloud) -> Result<Segmentation, GroundError> {
-        let out = self.segment(cloud);
-        let r = &self.report;
-        if r.dropped_non_finite > 0 {
-            return Err(GroundError::NonFinitePoints {
-                count: r.dropped_non_finite,
-                points: r.points,
-            });
-        }
-        match r.implausible {
-            Some(why) => Err(GroundError::Implausible(why)),
-            None => Ok(out),
-        }
     }
 
     /// As [`segment`](Self::segment), writing into `out` (its buffers reused).
@@ -276,6 +217,9 @@ impl GroundSegmenter {
             tan_plane: prm.max_plane_deviation_deg.to_radians().tan(),
             smoothing: prm.slope_smoothing,
             band: prm.candidate_band,
+            tan_bend: prm.max_bend_deg.to_radians().tan(),
+            bend_confirm: prm.bend_confirm_cells,
+            tan_steep: prm.steep_slope_deg.to_radians().tan(),
         };
         self.stats
             .classify(&self.grid, &self.buckets, &self.buckets.z, &walk);
@@ -475,35 +419,6 @@ impl GroundSegmenter {
                     v >= 0.0 && d <= thr && d >= deep && p.x.is_finite() && p.y.is_finite()
                 },
             ));
-    }
-
-    /// `Some` when too few points are below the sensor (`below` of the
-    /// `finite` points), fewer than three near-field returns lie on the plane,
-    /// or the plane is more than [`MAX_GROUND_ABOVE_SENSOR`] above the sensor.
-    fn check_plausible(
-        &self,
-        plane: GroundPlane,
-        below: usize,
-        finite: usize,
-    ) -> Option<ImplausibleScan> {
-        let on = self
-            .samples
-            .iter()
-            .filter(|s| (s[2] - plane.z(s[0], s[1])).abs() <= 0.25)
-            .count();
-        let min = self.params.min_below_sensor_fraction;
-        let frac = below as f32 / finite.max(1) as f32;
-        let above = plane.c > MAX_GROUND_ABOVE_SENSOR;
-        (frac < min || on < 3 || above).then_some(ImplausibleScan {
-            below_sensor_fraction: frac,
-            min_below_sensor_fraction: min,
-            near_field_ground_returns: on,
-            ground_z_at_sensor: if self.samples.is_empty() {
-                f32::NAN
-            } else {
-                plane.c
-            },
-        })
     }
 
     /// Estimated ground height (sensor-frame z) at horizontal position `(x, y)`

@@ -69,9 +69,25 @@ pub struct GroundParams {
     /// running ground slope of the scan. Default 5.
     pub max_slope_deg: f32,
     /// Largest deviation (degrees, seen from the sensor) of a ground group from the
-    /// near-field plane; a guard against following a long ramp of obstacles.
-    /// Default 8.
+    /// near-field plane, and largest running ground slope of a vertical scan; a
+    /// guard against following a long ramp of obstacles. Default 25 (was 8:
+    /// ground bent up by more than about 12° beyond the near field was lost).
     pub max_plane_deviation_deg: f32,
+    /// Largest change of gradient (degrees) at a bend of the ground (a ramp
+    /// starting): a cell too steep for the running slope is ground anyway when
+    /// it is at most two bins beyond the last ground group, its gradient from
+    /// that group is at most this much steeper than the running slope, and the
+    /// next `bend_confirm_cells` non-empty cells continue that gradient (each
+    /// within `max_step` and `max_slope_deg`). Default 25.
+    pub max_bend_deg: f32,
+    /// Non-empty cells after a bend that must lie on the bent line (0: no
+    /// bends). Default 4.
+    pub bend_confirm_cells: usize,
+    /// Running slope (degrees) beyond which a ground cell's `candidate_band`
+    /// grows by the cell's rise on the steeper part of the slope, so that the
+    /// candidates' mean is the height at the cell's centre, not near its lower
+    /// edge. Default 7.5.
+    pub steep_slope_deg: f32,
     /// Weight of a new gradient in the running ground slope of a scan (0–1).
     /// Default 0.3.
     pub slope_smoothing: f32,
@@ -133,7 +149,10 @@ impl Default for GroundParams {
             min_below_sensor_fraction: 0.01,
             max_step: 0.2,
             max_slope_deg: 5.0,
-            max_plane_deviation_deg: 8.0,
+            max_plane_deviation_deg: 25.0,
+            max_bend_deg: 25.0,
+            bend_confirm_cells: 4,
+            steep_slope_deg: 7.5,
             slope_smoothing: 0.3,
             candidate_band: 0.15,
             outlier_depth: 2.0,
@@ -203,6 +222,9 @@ impl GroundParams {
             max_step,
             max_slope_deg,
             max_plane_deviation_deg,
+            max_bend_deg,
+            bend_confirm_cells,
+            steep_slope_deg,
             slope_smoothing,
             candidate_band,
             outlier_depth,
@@ -260,6 +282,9 @@ impl GroundParams {
                 d.max_plane_deviation_deg,
             )
             .min(80.0),
+            max_bend_deg: nonneg(self.max_bend_deg, d.max_bend_deg).min(80.0),
+            bend_confirm_cells: self.bend_confirm_cells.min(100),
+            steep_slope_deg: nonneg(self.steep_slope_deg, d.steep_slope_deg).min(80.0),
             slope_smoothing: nonneg(self.slope_smoothing, d.slope_smoothing).min(1.0),
             candidate_band: nonneg(self.candidate_band, d.candidate_band),
             outlier_depth: pos(self.outlier_depth, d.outlier_depth),

@@ -2,6 +2,9 @@
 //! dropped, outliers it ignored, and whether the scan looked like a scan from a
 //! sensor above the ground at all; and the typed error of the strict mode.
 
+use super::{GroundPlane, GroundSegmenter};
+use crate::{PointCloud, Segmentation};
+
 /// Why a scan is implausible: (almost) nothing below the sensor, no near-field
 /// return on the ground found, or that ground more than
 /// [`MAX_GROUND_ABOVE_SENSOR`](super::MAX_GROUND_ABOVE_SENSOR) above the sensor.
@@ -93,4 +96,95 @@ pub enum GroundError {
     /// The scan has no plausible ground below the sensor.
     #[error("implausible scan: {0}")]
     Implausible(ImplausibleScan),
+}
+
+/// Height (m) above the sensor beyond which a near-field ground is implausible
+/// (a cloud whose origin is on the ground has its ground near 0).
+pub const MAX_GROUND_ABOVE_SENSOR: f32 = 0.2;
+
+impl GroundSegmenter {
+    /// What the last scan's segmentation noticed: dropped non-finite points,
+    /// ignored outliers, an implausible scan (see [`GroundReport`]).
+    pub fn report(&self) -> &GroundReport {
+        &self.report
+    }
+
+    /// As [`segment`](Self::segment), returning the scan's [`GroundReport`] too.
+    ///
+    /// ```
+    /// use cogrid_lidar::ground::{GroundParams, GroundSegmenter};
+    /// use cogrid_lidar::PointCloud;
+    /// use glam::Vec3;
+    /// // Only points 2 m above the sensor: no ground below it.
+    /// let mut cloud = PointCloud::default();
+    /// for i in 0..2000 {
+    ///     let (a, r) = (i as f32 * 0.01, 3.0 + (i % 50) as f32 * 0.2);
+    ///     cloud.push(Vec3::new(r * a.cos(), r * a.sin(), 2.0), 0.0);
+    /// }
+    /// let mut seg = GroundSegmenter::new(GroundParams::default());
+    /// let (out, report) = seg.segment_with_report(&cloud);
+    /// assert!(report.implausible.is_some());
+    /// assert!(out.ground.iter().all(|&g| !g));
+    /// ```
+    pub fn segment_with_report(&mut self, cloud: &PointCloud) -> (Segmentation, GroundReport) {
+        let out = self.segment(cloud);
+        (out, self.report.clone())
+    }
+
+    /// Strict mode: as [`segment`](Self::segment), but a scan with non-finite
+    /// points or with nothing below the sensor is an error, not a flag.
+    ///
+    /// ```
+    /// use cogrid_lidar::ground::{GroundError, GroundParams, GroundSegmenter};
+    /// use cogrid_lidar::PointCloud;
+    /// use glam::Vec3;
+    /// let mut cloud = PointCloud::default();
+    /// cloud.push(Vec3::new(5.0, f32::INFINITY, -1.7), 0.0);
+    /// let mut seg = GroundSegmenter::new(GroundParams::default());
+    /// let e = seg.segment_checked(&cloud).unwrap_err();
+    /// assert_eq!(e, GroundError::NonFinitePoints { count: 1, points: 1 });
+    /// ```
+    pub fn segment_checked(&mut self, cloud: &PointCloud) -> Result<Segmentation, GroundError> {
+        let out = self.segment(cloud);
+        let r = &self.report;
+        if r.dropped_non_finite > 0 {
+            return Err(GroundError::NonFinitePoints {
+                count: r.dropped_non_finite,
+                points: r.points,
+            });
+        }
+        match r.implausible {
+            Some(why) => Err(GroundError::Implausible(why)),
+            None => Ok(out),
+        }
+    }
+
+    /// `Some` when too few points are below the sensor (`below` of the
+    /// `finite` points), fewer than three near-field returns lie on the plane,
+    /// or the plane is more than [`MAX_GROUND_ABOVE_SENSOR`] above the sensor.
+    pub(super) fn check_plausible(
+        &self,
+        plane: GroundPlane,
+        below: usize,
+        finite: usize,
+    ) -> Option<ImplausibleScan> {
+        let on = self
+            .samples
+            .iter()
+            .filter(|s| (s[2] - plane.z(s[0], s[1])).abs() <= 0.25)
+            .count();
+        let min = self.params.min_below_sensor_fraction;
+        let frac = below as f32 / finite.max(1) as f32;
+        let above = plane.c > MAX_GROUND_ABOVE_SENSOR;
+        (frac < min || on < 3 || above).then_some(ImplausibleScan {
+            below_sensor_fraction: frac,
+            min_below_sensor_fraction: min,
+            near_field_ground_returns: on,
+            ground_z_at_sensor: if self.samples.is_empty() {
+                f32::NAN
+            } else {
+                plane.c
+            },
+        })
+    }
 }

@@ -1,6 +1,9 @@
 //! Stage 1, initial classification along vertical scans: each azimuth sector is
 //! walked outward cell by cell; the lowest return of a cell is a ground group if
 //! its gradient and height difference from the previous ground group are small.
+//! Where the ground bends up more steeply than that allows (a ramp starting),
+//! the cell is still ground when the next cells confirm the new gradient; on a
+//! steep running slope a cell's candidate band widens by its rise.
 //!
 //! Heights here are residuals above the near-field plane.
 
@@ -27,6 +30,8 @@ pub(crate) struct CellStats {
     pub mean: Vec<f32>,
     /// Number of ground candidates (ground cells).
     pub count: Vec<u32>,
+    /// Running ground slope (tangent, outward) where a ground cell was accepted.
+    pub slope: Vec<f32>,
 }
 
 /// Thresholds of the walk.
@@ -36,7 +41,16 @@ pub(crate) struct WalkParams {
     pub tan_plane: f32,
     pub smoothing: f32,
     pub band: f32,
+    /// Largest change of gradient (as a tangent) at a confirmed bend.
+    pub tan_bend: f32,
+    /// Following non-empty cells that must lie on the bent line.
+    pub bend_confirm: usize,
+    /// Running slope (tangent) beyond which the band grows with the rise.
+    pub tan_steep: f32,
 }
+
+/// A bend starts at most this many bins beyond the last ground group.
+const BEND_GAP_BINS: f32 = 2.0;
 
 /// Robust lowest value of `z`: the lowest, or the second lowest when there are
 /// at least three values (one stray low return tolerated).
@@ -57,6 +71,49 @@ pub(crate) fn robust_low(z: &[f32]) -> f32 {
 }
 
 impl CellStats {
+    /// Whether cell `b` of sector `s`, too steep for the running slope, starts a
+    /// bend of the ground: its gradient from the last ground group changes the
+    /// slope by at most `tan_bend`, and the next `bend_confirm` non-empty cells
+    /// (within 3 bins each) lie on that new line within the usual tolerance.
+    #[allow(clippy::too_many_arguments)]
+    fn confirms_bend(
+        &self,
+        grid: &PolarGrid,
+        s: usize,
+        b: usize,
+        ref_r: f32,
+        ref_z: f32,
+        slope: f32,
+        p: &WalkParams,
+    ) -> bool {
+        let s_n = grid.sectors;
+        let (r, z) = (grid.bin_centre(b), self.lo[b * s_n + s]);
+        let g = (z - ref_z) / (r - ref_r);
+        if p.bend_confirm == 0 || g - slope > p.tan_bend {
+            return false;
+        }
+        let (mut last_b, mut seen) = (b, 0);
+        for bb in b + 1..grid.bins {
+            if bb > last_b + 3 {
+                return false;
+            }
+            let z2 = self.lo[bb * s_n + s];
+            if z2.is_nan() {
+                continue;
+            }
+            let dr = grid.bin_centre(bb) - r;
+            if (z2 - (z + g * dr)).abs() > p.max_step + dr * p.tan_slope {
+                return false;
+            }
+            seen += 1;
+            if seen == p.bend_confirm {
+                return true;
+            }
+            last_b = bb;
+        }
+        false
+    }
+
     /// Lowest returns of every cell (`zres`: residual heights in bucket order).
     pub fn fill_lows(&mut self, grid: &PolarGrid, buckets: &Buckets, zres: &[f32]) {
         let n = grid.cells();
@@ -81,6 +138,8 @@ impl CellStats {
         self.mean.resize(n, 0.0);
         self.count.clear();
         self.count.resize(n, 0);
+        self.slope.clear();
+        self.slope.resize(n, 0.0);
         let max_slope = p.tan_plane;
         for s in 0..s_n {
             let (mut ref_r, mut ref_z, mut slope) = (0.0f32, 0.0f32, 0.0f32);
@@ -95,9 +154,17 @@ impl CellStats {
                 let dz = z - (ref_z + slope * dr);
                 let tol = p.max_step + dr * p.tan_slope;
                 let plausible = z.abs() <= p.max_step + r * p.tan_plane;
-                if plausible && dz <= tol {
+                let bend = plausible
+                    && dz > tol
+                    && dr >= 0.5 * grid.range_bin
+                    && dr <= BEND_GAP_BINS * grid.range_bin
+                    && self.confirms_bend(grid, s, b, ref_r, ref_z, slope, p);
+                if plausible && dz <= tol || bend {
                     self.kind[c] = CellKind::Ground;
-                    if dz < -tol {
+                    if bend {
+                        // The ground bends up here, as the next cells confirm.
+                        slope = ((z - ref_z) / dr).clamp(-max_slope, max_slope);
+                    } else if dz < -tol {
                         // Lower than the running ground: that ground was raised by an
                         // obstacle; restart from here.
                         slope = 0.0;
@@ -105,6 +172,7 @@ impl CellStats {
                         let g = (z - ref_z) / dr;
                         slope = (slope + p.smoothing * (g - slope)).clamp(-max_slope, max_slope);
                     }
+                    self.slope[c] = slope;
                     ref_r = r;
                     ref_z = z;
                 } else {
@@ -112,15 +180,19 @@ impl CellStats {
                 }
             }
         }
-        // Ground candidates: the returns of a ground cell within `band` of its low.
+        // Ground candidates: the returns of a ground cell within `band` of its low,
+        // widened on a slope by the rise across the cell (so their mean is the
+        // height at the cell's centre, not near its lower edge).
         for c in 0..n {
             if self.kind[c] != CellKind::Ground {
                 continue;
             }
             let lo = self.lo[c];
+            let rise = (self.slope[c].abs() - p.tan_steep).max(0.0) * grid.range_bin;
+            let band = p.band + rise;
             let (mut sum, mut k) = (0.0f32, 0u32);
             for &z in &zres[buckets.range(c)] {
-                if (z - lo).abs() <= p.band {
+                if (z - lo).abs() <= band {
                     sum += z;
                     k += 1;
                 }
@@ -176,6 +248,9 @@ mod tests {
             tan_plane: 0.14,
             smoothing: 0.3,
             band: 0.15,
+            tan_bend: 0.0,
+            bend_confirm: 0,
+            tan_steep: 0.13,
         };
         let zres = bk.z.clone();
         st.classify(&grid, &bk, &zres, &p);
