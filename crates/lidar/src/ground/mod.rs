@@ -24,7 +24,9 @@
 //!    cells filled from their neighbours.
 //! 5. **Labels**: a point is ground if it is at most `ground_threshold` above the
 //!    ground interpolated (bilinearly over cell centres) below it (and not more
-//!    than `outlier_depth` below it); its `ground_z` is that height.
+//!    than `outlier_depth` below it); in a cell that also holds an obstacle
+//!    return (`mixed_cell_height` above its lowest) the stricter
+//!    `mixed_cell_threshold` applies. Its `ground_z` is that height.
 //!
 //! Bad input never panics and is never ground: points with a non-finite
 //! coordinate are dropped and counted, returns far below their neighbours
@@ -220,6 +222,7 @@ impl GroundSegmenter {
             tan_bend: prm.max_bend_deg.to_radians().tan(),
             bend_confirm: prm.bend_confirm_cells,
             tan_steep: prm.steep_slope_deg.to_radians().tan(),
+            tall: prm.mixed_cell_height,
         };
         self.stats
             .classify(&self.grid, &self.buckets, &self.buckets.z, &walk);
@@ -412,13 +415,22 @@ impl GroundSegmenter {
             return;
         }
         // v ≥ 0 exactly when the range is at least `min_range`; NaN compares false.
-        out.ground
-            .extend(cloud.xyz.iter().zip(out.ground_z.iter().zip(&self.v)).map(
-                |(p, (&gz, &v))| {
+        // Cells that also hold an obstacle (a car's lower body, a bush) are
+        // labelled more strictly.
+        let mixed_thr = thr.min(self.params.mixed_cell_threshold);
+        out.ground.extend(
+            cloud
+                .xyz
+                .iter()
+                .zip(out.ground_z.iter().zip(&self.v))
+                .zip(&self.cell)
+                .map(|((p, (&gz, &v)), &c)| {
                     let d = p.z - gz;
-                    v >= 0.0 && d <= thr && d >= deep && p.x.is_finite() && p.y.is_finite()
-                },
-            ));
+                    let mixed = c != NO_CELL && self.stats.mixed[c as usize];
+                    let t = if mixed { mixed_thr } else { thr };
+                    v >= 0.0 && d <= t && d >= deep && p.x.is_finite() && p.y.is_finite()
+                }),
+        );
     }
 
     /// Estimated ground height (sensor-frame z) at horizontal position `(x, y)`

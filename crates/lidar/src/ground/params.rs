@@ -134,6 +134,15 @@ pub struct GroundParams {
     /// A point is ground if it is at most this high (m) above the estimated local
     /// ground (bilinear between cell centres). Default 0.1.
     pub ground_threshold: f32,
+    /// A cell holding a return more than this (m) above its lowest return is
+    /// mixed: ground and an obstacle (a car's lower body, a bush) share it.
+    /// Default 0.3.
+    pub mixed_cell_height: f32,
+    /// In a mixed cell a point is ground only if at most this high (m) above
+    /// the estimated ground (and `ground_threshold`, whichever is lower): the
+    /// lowest few centimetres of a car's body or a bush are not ground. Default
+    /// 0.05.
+    pub mixed_cell_threshold: f32,
 }
 
 impl Default for GroundParams {
@@ -166,6 +175,8 @@ impl Default for GroundParams {
             outlier_height: 0.3,
             discontinuity: 0.5,
             ground_threshold: 0.1,
+            mixed_cell_height: 0.3,
+            mixed_cell_threshold: 0.05,
         }
     }
 }
@@ -237,7 +248,9 @@ impl GroundParams {
             lbp_rounds,
             outlier_height,
             discontinuity,
-            ground_threshold
+            ground_threshold,
+            mixed_cell_height,
+            mixed_cell_threshold
         );
         Ok(())
     }
@@ -301,6 +314,12 @@ impl GroundParams {
                 self.ground_threshold
             } else {
                 d.ground_threshold
+            },
+            mixed_cell_height: pos(self.mixed_cell_height, d.mixed_cell_height),
+            mixed_cell_threshold: if self.mixed_cell_threshold.is_finite() {
+                self.mixed_cell_threshold
+            } else {
+                d.mixed_cell_threshold
             },
         }
     }

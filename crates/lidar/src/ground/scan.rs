@@ -32,6 +32,8 @@ pub(crate) struct CellStats {
     pub count: Vec<u32>,
     /// Running ground slope (tangent, outward) where a ground cell was accepted.
     pub slope: Vec<f32>,
+    /// The cell also holds a return more than `tall` above its lowest return.
+    pub mixed: Vec<bool>,
 }
 
 /// Thresholds of the walk.
@@ -47,6 +49,8 @@ pub(crate) struct WalkParams {
     pub bend_confirm: usize,
     /// Running slope (tangent) beyond which the band grows with the rise.
     pub tan_steep: f32,
+    /// Height above a cell's low that makes it a mixed cell.
+    pub tall: f32,
 }
 
 /// A bend starts at most this many bins beyond the last ground group.
@@ -140,6 +144,8 @@ impl CellStats {
         self.count.resize(n, 0);
         self.slope.clear();
         self.slope.resize(n, 0.0);
+        self.mixed.clear();
+        self.mixed.resize(n, false);
         let max_slope = p.tan_plane;
         for s in 0..s_n {
             let (mut ref_r, mut ref_z, mut slope) = (0.0f32, 0.0f32, 0.0f32);
@@ -191,12 +197,15 @@ impl CellStats {
             let rise = (self.slope[c].abs() - p.tan_steep).max(0.0) * grid.range_bin;
             let band = p.band + rise;
             let (mut sum, mut k) = (0.0f32, 0u32);
+            let mut top = f32::NEG_INFINITY;
             for &z in &zres[buckets.range(c)] {
+                top = top.max(z);
                 if (z - lo).abs() <= band {
                     sum += z;
                     k += 1;
                 }
             }
+            self.mixed[c] = top > lo + p.tall;
             if k > 0 {
                 self.mean[c] = sum / k as f32;
                 self.count[c] = k;
@@ -251,6 +260,7 @@ mod tests {
             tan_bend: 0.0,
             bend_confirm: 0,
             tan_steep: 0.13,
+            tall: 0.3,
         };
         let zres = bk.z.clone();
         st.classify(&grid, &bk, &zres, &p);
