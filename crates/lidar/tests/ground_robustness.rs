@@ -204,3 +204,22 @@ fn macro_strict_f1_on_kitti_scans_0_to_2_is_at_least_96_3() {
     println!("macro strict F1 {f1:.3}");
     assert!(f1 >= 96.3, "macro F1 {f1:.3}");
 }
+
+#[test]
+fn lower_bodies_of_nearby_cars_are_not_ground() {
+    // Car (class 10) points within 15 m labelled ground. Before the stricter
+    // label in mixed cells: 85, 104, 109 on scans 0–2; measured after: 50, 51, 73.
+    let mut seg = GroundSegmenter::new(GroundParams::default());
+    let mut total = 0;
+    for k in 0..3 {
+        let Some(c) = kitti(k) else { return };
+        let out = seg.segment(&c);
+        let near = (0..c.len())
+            .filter(|&i| c.label[i] == 10 && out.ground[i] && c.xyz[i].truncate().length() < 15.0)
+            .count();
+        println!("KITTI scan {k}: {near} car points within 15 m labelled ground");
+        assert!(near <= 80, "scan {k}: {near}");
+        total += near;
+    }
+    assert!(total <= 200, "{total}");
+}
