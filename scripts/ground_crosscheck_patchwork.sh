@@ -19,16 +19,18 @@ venv="$(mktemp -d /tmp/ground-pwpp.XXXXXX)"
 trap 'rm -rf "$venv"' EXIT
 python3 -m venv "$venv"
 "$venv/bin/pip" install -q pypatchworkpp numpy
-"$venv/bin/python" - "$data" <<'PY'
+"$venv/bin/python" - "$data" <<'PY' | grep -v "INITIALIZATION COMPLETE"
 import sys, numpy as np, pypatchworkpp
 d = sys.argv[1]
 GROUND = np.array([40, 44, 48, 49, 60, 72])
 prm = pypatchworkpp.Parameters()
 prm.sensor_height = 1.73
 prm.verbose = False
-pw = pypatchworkpp.patchworkpp(prm)
 
 def segment(pts):
+    # A fresh instance per scan: Patchwork++ adapts its thresholds from scan to
+    # scan, so a reused one gives results that depend on what it saw before.
+    pw = pypatchworkpp.patchworkpp(prm)
     pw.estimateGround(pts.astype(np.float32))
     g = np.zeros(len(pts), bool)
     g[np.asarray(pw.getGroundIndices(), dtype=np.int64)] = True
@@ -77,7 +79,7 @@ for k in range(3):
             b = bend(pts, deg, shape)
             line += f" {deg}° {f1(segment(b), lab):.2f}"
         print(line)
-print(f"Patchwork++ macro strict F1 {macro:.3}")
+print(f"Patchwork++ macro strict F1 {macro:.3f}")
 PY
 echo "--- cogrid-lidar (tests' printed measurements) ---"
 cd "$root"
