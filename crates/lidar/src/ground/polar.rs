@@ -78,7 +78,9 @@ impl PolarGrid {
     pub fn cell_of_finite(&self, u: f32, v: f32, z: f32) -> u32 {
         let valid = v >= 0.0 && v < self.bins as f32 && z.is_finite();
         let s = (u as i32).clamp(0, self.sectors as i32 - 1) as u32;
-        let b = (v as i32).max(0) as u32;
+        // Clamped so a huge or infinite range cannot overflow (debug builds
+        // panicked on it); out-of-grid points are NO_CELL anyway.
+        let b = (v as i32).clamp(0, self.bins as i32 - 1) as u32;
         let c = b * self.sectors as u32 + s;
         if valid {
             c
