@@ -33,7 +33,6 @@ pub use cogrid_track as track;
 mod config;
 mod error;
 mod hit_priority;
-mod margin;
 mod memory;
 mod observe_pass;
 mod outputs;
@@ -46,10 +45,11 @@ mod track_scoring;
 mod tracker;
 mod truth;
 
+/// Moved to [`cogrid_bgmap::uncertain_borders`] (a background-map post-process); kept here for existing callers.
+pub use cogrid_bgmap::uncertain_borders;
 pub use config::{EvalConfig, OutputConfig, PipelineConfig};
 pub use error::PipelineError;
 pub use hit_priority::HitPriority;
-pub use margin::uncertain_borders;
 pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};
 pub use pipeline::Pipeline;

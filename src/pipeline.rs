@@ -308,7 +308,7 @@ fn accumulate(
         *s = RunKind::ALL.iter().any(|&k| c.longest(k) > 0);
     }
     Ok((
-        crate::margin::uncertain_borders(&acc.classify(), cfg.map_border_cells),
+        cogrid_bgmap::uncertain_borders(&acc.classify(), cfg.map_border_cells),
         seen,
     ))
 }

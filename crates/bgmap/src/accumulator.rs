@@ -5,14 +5,19 @@
 //! number of observations; there is no per-cell history. Adding an
 //! observation costs time proportional to the map cells its window covers
 //! (rows in parallel with rayon); cells outside the window are not touched.
-//! The counting rules are in [`crate::runs`].
+//! The counting rules are in [`crate::runs`]. Under
+//! [`PassableRule::MotionEvidence`] each cell also keeps its
+//! [`Departures`] (2 more bytes per cell).
 
 use cogrid_dst_core::FocalSet;
 use cogrid_grid::{GridGeometry, MapGrid};
 use rayon::prelude::*;
 
 use crate::extent::Placement;
-use crate::{classify, BgmapError, Category, CellRuns, MapParams, Observation};
+use crate::{
+    classify, swept, BgmapError, Category, CellRuns, Departures, MapParams, Observation,
+    OccupiedSpan, PassableRule, RunKind,
+};
 
 /// The run counters of every map cell.
 ///
@@ -35,6 +40,8 @@ use crate::{classify, BgmapError, Category, CellRuns, MapParams, Observation};
 pub struct RunAccumulator {
     geometry: GridGeometry,
     cells: Vec<CellRuns>,
+    departures: Vec<Departures>,
+    spans: Vec<OccupiedSpan>,
     params: MapParams,
     observations: u64,
 }
@@ -47,6 +54,14 @@ impl RunAccumulator {
         Ok(RunAccumulator {
             geometry,
             cells: vec![CellRuns::default(); geometry.len()],
+            departures: match params.passable {
+                PassableRule::MotionEvidence => vec![Departures::default(); geometry.len()],
+                PassableRule::LongestFreeRun => Vec::new(),
+            },
+            spans: match params.passable {
+                PassableRule::MotionEvidence => vec![OccupiedSpan::default(); geometry.len()],
+                PassableRule::LongestFreeRun => Vec::new(),
+            },
             params,
             observations: 0,
         })
@@ -65,6 +80,7 @@ impl RunAccumulator {
     /// interest). Errors if the observation is not on the map's lattice.
     pub fn add<O: Observation + ?Sized>(&mut self, obs: &O) -> Result<usize, BgmapError> {
         let p = Placement::of(&self.geometry, obs.geometry())?;
+        let t = self.observations.min(u64::from(u32::MAX)) as u32;
         self.observations += 1;
         if p.len() == 0 {
             return Ok(0);
@@ -72,6 +88,37 @@ impl RunAccumulator {
         let w = self.geometry.width;
         let brk = self.params.unknown_breaks_runs;
         let rows = &mut self.cells[p.map_row * w..(p.map_row + p.height) * w];
+        if !self.departures.is_empty() {
+            let free_frames = self.params.departure_free_frames.min(u32::from(u16::MAX)) as u16;
+            let span = p.map_row * w..(p.map_row + p.height) * w;
+            let deps = &mut self.departures[span.clone()];
+            let spans = &mut self.spans[span];
+            rows.par_chunks_mut(w)
+                .zip(deps.par_chunks_mut(w).zip(spans.par_chunks_mut(w)))
+                .enumerate()
+                .for_each_init(
+                    || vec![Category::Unknown; p.width],
+                    |cats, (i, (row, (drow, srow)))| {
+                        let range = p.map_col..p.map_col + p.width;
+                        obs.categories(p.obs_row + i, p.obs_col, cats);
+                        for (((c, d), s), &cat) in row[range.clone()]
+                            .iter_mut()
+                            .zip(drow[range.clone()].iter_mut())
+                            .zip(srow[range].iter_mut())
+                            .zip(cats.iter())
+                        {
+                            c.push(cat, brk);
+                            if brk && cat == Category::Unknown {
+                                d.disarm();
+                                s.end_run();
+                            }
+                            d.push(cat, c.current(RunKind::Passable), free_frames);
+                            s.push(cat, t);
+                        }
+                    },
+                );
+            return Ok(p.len());
+        }
         rows.par_chunks_mut(w).enumerate().for_each_init(
             || {
                 (
@@ -126,18 +173,40 @@ impl RunAccumulator {
 
     /// The background map with the construction parameters.
     pub fn classify(&self) -> MapGrid {
-        classify::classify_cells(&self.geometry, &self.cells, &self.params)
+        self.classify_unchecked(&self.params)
+    }
+
+    fn classify_unchecked(&self, params: &MapParams) -> MapGrid {
+        let mut map =
+            classify::classify_cells(&self.geometry, &self.cells, &self.departures, params);
+        if params.passable == PassableRule::MotionEvidence && !self.spans.is_empty() {
+            swept::clear_swept(
+                &mut map,
+                &self.spans,
+                params.swept_radius_cells,
+                params.swept_overlap_percent,
+            );
+        }
+        map
     }
 
     /// The background map with other thresholds (`unknown_breaks_runs` of
     /// `params` is ignored: runs are already counted). Errors on invalid
-    /// thresholds. Re-thresholding needs no second accumulation.
+    /// thresholds. Re-thresholding needs no second accumulation, except that
+    /// [`PassableRule::MotionEvidence`] needs departures counted with the same
+    /// `departure_free_frames` (an error otherwise).
     pub fn classify_with(&self, params: &MapParams) -> Result<MapGrid, BgmapError> {
         params.validate()?;
-        Ok(classify::classify_cells(
-            &self.geometry,
-            &self.cells,
-            params,
-        ))
+        if params.passable == PassableRule::MotionEvidence
+            && (self.departures.is_empty()
+                || params.departure_free_frames != self.params.departure_free_frames)
+        {
+            return Err(BgmapError::BadParams(
+                "passable = \"motion_evidence\" needs departures counted during the accumulation \
+                 with the same departure_free_frames"
+                    .into(),
+            ));
+        }
+        Ok(self.classify_unchecked(params))
     }
 }

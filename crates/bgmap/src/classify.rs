@@ -13,12 +13,15 @@
 //!
 //! When w_i = w_s = 0 (occupancy never seen with a class) the tie gives I,
 //! or {I, S} with [`UnclassifiedOccupancy::ImmovableOrStatic`].
+//!
+//! With [`PassableRule::MotionEvidence`] the first line reads
+//! "P if w_f ≥ t_f or departures ≥ min_departures" (see [`crate::Departures`]).
 
 use cogrid_dst_core::{MapMass, MapSet};
 use cogrid_grid::{GridGeometry, MapGrid, Raster};
 use rayon::prelude::*;
 
-use crate::{CellRuns, MapParams, UnclassifiedOccupancy};
+use crate::{CellRuns, Departures, MapParams, PassableRule, UnclassifiedOccupancy};
 
 /// The map set of one cell from its run counters (the paper's equation).
 ///
@@ -54,13 +57,38 @@ pub fn classify_cell(c: &CellRuns, p: &MapParams) -> MapSet {
     }
 }
 
-/// Classifies every cell (rows in parallel).
-pub(crate) fn classify_cells(g: &GridGeometry, cells: &[CellRuns], p: &MapParams) -> MapGrid {
+/// The map set of one cell from its run counters and its departures: the
+/// paper's equation, and under [`PassableRule::MotionEvidence`] also P when
+/// `d.count() ≥ p.min_departures`.
+#[inline]
+pub(crate) fn classify_cell_with_motion(c: &CellRuns, d: Departures, p: &MapParams) -> MapSet {
+    if p.passable == PassableRule::MotionEvidence && u32::from(d.count()) >= p.min_departures {
+        MapSet::P
+    } else {
+        classify_cell(c, p)
+    }
+}
+
+/// Classifies every cell (rows in parallel); `departures` is empty when the
+/// accumulation did not count them (then the paper's rule applies).
+pub(crate) fn classify_cells(
+    g: &GridGeometry,
+    cells: &[CellRuns],
+    departures: &[Departures],
+    p: &MapParams,
+) -> MapGrid {
     let mut out = vec![MapSet::THETA; cells.len()];
-    out.par_iter_mut()
-        .zip(cells.par_iter())
-        .with_min_len(4096)
-        .for_each(|(o, c)| *o = classify_cell(c, p));
+    if departures.len() == cells.len() {
+        out.par_iter_mut()
+            .zip(cells.par_iter().zip(departures.par_iter()))
+            .with_min_len(4096)
+            .for_each(|(o, (c, &d))| *o = classify_cell_with_motion(c, d, p));
+    } else {
+        out.par_iter_mut()
+            .zip(cells.par_iter())
+            .with_min_len(4096)
+            .for_each(|(o, c)| *o = classify_cell(c, p));
+    }
     Raster::from_vec(*g, out).expect("one map set per cell")
 }
 
@@ -72,4 +100,31 @@ pub fn map_masses(map: &MapGrid) -> Raster<MapMass> {
         .map(|&s| MapMass::categorical(s))
         .collect();
     Raster::from_vec(*map.geometry(), cells).expect("one mass per cell")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn busy_lane_is_passable_by_motion_only() {
+        use crate::{
+            classify::classify_cell_with_motion, Category, CellRuns, Departures, MapParams,
+            PassableRule, RunKind,
+        };
+        use cogrid_dst_core::MapSet;
+        let (mut c, mut d) = (CellRuns::default(), Departures::default());
+        // A busy lane seen from a fixed sensor: cars stand 6 frames, gaps of 8.
+        for _ in 0..4 {
+            for cat in [[Category::Static; 6], [Category::Passable; 6]].concat() {
+                c.push(cat, false);
+                d.push(cat, c.current(RunKind::Passable), 5);
+            }
+        }
+        let paper = MapParams::default();
+        let motion = MapParams {
+            passable: PassableRule::MotionEvidence,
+            ..paper
+        };
+        assert_eq!(classify_cell_with_motion(&c, d, &paper), MapSet::S);
+        assert_eq!(classify_cell_with_motion(&c, d, &motion), MapSet::P);
+    }
 }

@@ -39,6 +39,7 @@
 
 mod accumulator;
 mod background;
+mod border;
 mod category;
 mod classify;
 mod error;
@@ -46,16 +47,19 @@ mod extent;
 pub mod filter;
 mod final_grid;
 mod kernels;
+mod motion;
 mod observation;
 mod params;
 pub mod runs;
 pub mod smoother;
 mod step_tables;
+mod swept;
 #[cfg(test)]
 mod test_support;
 
 pub use accumulator::RunAccumulator;
 pub use background::accumulate_sequence;
+pub use border::uncertain_borders;
 pub use category::Category;
 pub use classify::{classify_cell, map_masses};
 pub use error::BgmapError;
@@ -65,7 +69,8 @@ pub use filter::{
 };
 pub use final_grid::MapFusion;
 pub use kernels::map_priority_categorical_map;
+pub(crate) use motion::{Departures, OccupiedSpan};
 pub use observation::Observation;
-pub use params::{BgmapParams, MapParams, UnclassifiedOccupancy};
+pub use params::{BgmapParams, MapParams, PassableRule, UnclassifiedOccupancy};
 pub use runs::{CellRuns, RunKind};
 pub use smoother::filter_sequence;

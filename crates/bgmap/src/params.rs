@@ -16,10 +16,24 @@ pub enum UnclassifiedOccupancy {
     ImmovableOrStatic,
 }
 
+/// Which evidence makes a cell passable (P).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PassableRule {
+    /// The paper's: the longest free run w_f reaches t_f.
+    #[default]
+    LongestFreeRun,
+    /// The paper's, or motion: at least `min_departures` times, movable or
+    /// unclassified occupancy was followed by `departure_free_frames` free
+    /// observations in a row (see [`Departures`](crate::Departures)).
+    MotionEvidence,
+}
+
 /// Parameters of pass 2 (accumulation) and of the classification.
 ///
 /// Defaults are the paper's: t_f = 30, t_o = 5; unknown observations do not
-/// break runs; unclassified occupancy follows the tie rule (I).
+/// break runs; unclassified occupancy follows the tie rule (I); passable by
+/// the longest free run only.
 ///
 /// ```
 /// use cogrid_bgmap::MapParams;
@@ -39,6 +53,21 @@ pub struct MapParams {
     pub unknown_breaks_runs: bool,
     /// The class of occupancy seen without class information.
     pub unclassified: UnclassifiedOccupancy,
+    /// Which evidence makes a cell passable.
+    pub passable: PassableRule,
+    /// [`PassableRule::MotionEvidence`]: free observations in a row after
+    /// occupancy that count as one departure.
+    pub departure_free_frames: u32,
+    /// [`PassableRule::MotionEvidence`]: departures that make a cell P.
+    pub min_departures: u32,
+    /// [`PassableRule::MotionEvidence`]: an S cell becomes Θ_M when fewer
+    /// than this percentage of the S cells around it were occupied during its
+    /// own occupied run (swept by something that moved, see
+    /// [`crate::swept`]); 0 keeps every S cell.
+    pub swept_overlap_percent: u32,
+    /// [`PassableRule::MotionEvidence`]: the neighbourhood of that test, in
+    /// cells (Chebyshev radius).
+    pub swept_radius_cells: u32,
 }
 
 impl Default for MapParams {
@@ -48,6 +77,11 @@ impl Default for MapParams {
             t_o: 5,
             unknown_breaks_runs: false,
             unclassified: UnclassifiedOccupancy::Immovable,
+            passable: PassableRule::LongestFreeRun,
+            departure_free_frames: 5,
+            min_departures: 3,
+            swept_overlap_percent: 50,
+            swept_radius_cells: 25,
         }
     }
 }
@@ -57,13 +91,27 @@ impl MapParams {
     /// never-observed cells; above [`CellRuns::MAX_RUN`] a saturated counter
     /// could never reach it).
     pub fn validate(&self) -> Result<(), BgmapError> {
-        for (name, t) in [("t_f", self.t_f), ("t_o", self.t_o)] {
-            if t == 0 || t > u32::from(CellRuns::MAX_RUN) {
+        for (name, t) in [
+            ("t_f", self.t_f),
+            ("t_o", self.t_o),
+            ("departure_free_frames", self.departure_free_frames),
+            ("min_departures", self.min_departures),
+        ] {
+            let max = match name {
+                "min_departures" => u32::from(crate::Departures::MAX),
+                _ => u32::from(CellRuns::MAX_RUN),
+            };
+            if t == 0 || t > max {
                 return Err(BgmapError::BadParams(format!(
-                    "{name} = {t}, must be in 1..={}",
-                    CellRuns::MAX_RUN
+                    "{name} = {t}, must be in 1..={max}"
                 )));
             }
+        }
+        if self.swept_overlap_percent > 100 || self.swept_radius_cells > 1000 {
+            return Err(BgmapError::BadParams(format!(
+                "swept_overlap_percent = {} must be in 0..=100 and swept_radius_cells = {} in 0..=1000",
+                self.swept_overlap_percent, self.swept_radius_cells
+            )));
         }
         Ok(())
     }

@@ -101,6 +101,7 @@ fn arb_params() -> impl Strategy<Value = MapParams> {
         } else {
             UnclassifiedOccupancy::Immovable
         },
+        ..MapParams::default()
     })
 }
 
