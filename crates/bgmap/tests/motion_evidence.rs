@@ -37,7 +37,10 @@ fn a_busy_lane_seen_from_a_fixed_sensor_is_passable() {
     let lane: Vec<FocalSet> = (0..6)
         .flat_map(|_| [vec![FocalSet::M; 8], vec![FocalSet::F; 10]].concat())
         .collect();
-    assert_eq!(run(std::slice::from_ref(&lane), MapParams::default()), [MapSet::S]);
+    assert_eq!(
+        run(std::slice::from_ref(&lane), MapParams::default()),
+        [MapSet::S]
+    );
     assert_eq!(run(&[lane], motion()), [MapSet::P]);
 }
 
