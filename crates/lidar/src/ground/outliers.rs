@@ -6,7 +6,11 @@
 //! road turns its cell into an obstacle whose bound drags the surface of the
 //! neighbouring cells down. Here a cell's lowest return is compared with the
 //! median lowest return of its (up to eight) neighbouring cells; returns more
-//! than `depth` below that median are left out of the cell's lowest return.
+//! than `depth` below that median *and* more than `depth` below the scan's
+//! ground plane are left out of the cell's lowest return. The second condition
+//! keeps real ground beside tall obstacles: around a parked car most
+//! neighbouring cells' lowest returns lie on its body, and the road beside it
+//! is then "far below the neighbours" without being below the ground.
 //! A cell holding only such returns is left empty when it has one or two of
 //! them (isolated), kept as it is when it has more (a real lower surface).
 
@@ -53,7 +57,8 @@ pub(crate) fn drop_deep_returns(
             }
             let nb = &mut nb[..k];
             nb.sort_unstable_by(f32::total_cmp);
-            let floor = nb[k / 2] - depth;
+            // Lows are heights above the scan's ground plane.
+            let floor = (nb[k / 2] - depth).min(-depth);
             if z >= floor {
                 continue;
             }
