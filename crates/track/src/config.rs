@@ -103,6 +103,12 @@ pub struct TrackConfig {
     pub split_groups: bool,
     /// The equipped vehicles are tracks from their own poses and bodies. Default true.
     pub known_vehicles: bool,
+    /// A confirmed track moving faster than this (m/s) that no measurement
+    /// updated may be continued by the occupied cells inside its predicted
+    /// box that the grid left ambiguous ({S,D}, {I,D}, O: beside parked cars
+    /// and walls) or too sparse to cluster (DBSCAN noise); never a birth.
+    /// Negative: off. Default 0.5.
+    pub weak_min_speed: f64,
     /// Size priors by class.
     pub priors: SizePriors,
 }
@@ -123,6 +129,7 @@ impl Default for TrackConfig {
             accel_sigma: 2.0,
             yaw_accel_sigma: 1.0,
             measurement_sigma: 0.15,
+            weak_min_speed: 0.5,
             motion: MotionKind::default(),
             moving_speed: 0.7,
             split_groups: true,
@@ -157,6 +164,12 @@ impl TrackConfig {
         }
         positive("gate", self.gate)?;
         non_negative("claim_margin", self.claim_margin)?;
+        if self.weak_min_speed.is_nan() {
+            return Err(param(
+                "weak_min_speed",
+                "NaN (must be a number; negative turns it off)",
+            ));
+        }
         if self.birth_hits == 0 || self.birth_hits > self.birth_window {
             return Err(param(
                 "birth_hits",

@@ -237,6 +237,24 @@ pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
     cells
 }
 
+/// Centres of the occupied cells whose decision leaves "dynamic" open without
+/// choosing it: {S,D}, {I,D} and O = {I,S,D} (beside parked cars and walls,
+/// where the map is uncertain).
+pub(crate) fn ambiguous_cells(grid: &CategoricalGrid) -> Vec<[f64; 2]> {
+    let g = grid.geometry();
+    let ambiguous = [FocalSet::M, FocalSet::I | FocalSet::D, FocalSet::O];
+    let mut out = Vec::new();
+    for (row, values) in grid.rows().enumerate() {
+        for (col, v) in values.iter().enumerate() {
+            if ambiguous.contains(v) {
+                let (x, y) = g.cell_center(col, row);
+                out.push([x, y]);
+            }
+        }
+    }
+    out
+}
+
 /// Clusters of `cells` (DBSCAN), as lists of indices into `cells`; noise is dropped.
 pub(crate) fn clusters(
     geometry: &GridGeometry,

@@ -7,7 +7,9 @@
 use cogrid_eval::{assign_costs, Dbscan};
 
 use crate::boxfit::wrap_angle;
-use crate::measure::{clusters, dynamic_cells, evidence_of, split_along, Measurement};
+use crate::measure::{
+    ambiguous_cells, clusters, dynamic_cells, evidence_of, split_along, Measurement,
+};
 use crate::motion::{ConstantVelocity, Filter, Measurement as Fix};
 use crate::output::{ObjectClass, Tracks};
 use crate::segments::split_oversized;
@@ -51,6 +53,10 @@ struct Live {
     /// Split from a group: the next measurement starts a new size.
     resized: bool,
 }
+
+/// Weak continuation needs a track that has travelled this far (m) from its
+/// first measurement: a phantom standing on a parked car jitters, it does not travel.
+const WEAK_MIN_TRAVEL: f64 = 3.0;
 
 /// The multi-object tracker: feed it every frame in time order with
 /// [`Tracker::step`], then [`Tracker::finish`] for the smoothed tracks.
@@ -216,6 +222,16 @@ impl Tracker {
             let (a, _) = anchored[i][j].expect("assigned pairs are allowed");
             self.update(i, fi, input.time, &meas[j].0, a)?;
         }
+        self.continue_weakly(
+            input,
+            fi,
+            &centres,
+            &used,
+            &groups,
+            &preds,
+            &sizes,
+            &mut updated,
+        )?;
         // Misses, deaths and failed births.
         let mut keep = Vec::with_capacity(self.live.len());
         for (i, mut t) in std::mem::take(&mut self.live).into_iter().enumerate() {
@@ -243,6 +259,83 @@ impl Tracker {
             self.birth(fi, input.time, m)?;
         }
         Ok(())
+    }
+
+    /// Weak continuation (see [`TrackConfig::weak_min_speed`]): a moving
+    /// confirmed track left without a measurement takes the ambiguous
+    /// occupied cells and the unclustered D cells inside its predicted box
+    /// (grown by `claim_margin`), when the box anchored on them stays within
+    /// the gate.
+    #[allow(clippy::too_many_arguments)]
+    fn continue_weakly(
+        &mut self,
+        input: &FrameInput<'_>,
+        fi: usize,
+        centres: &[[f64; 2]],
+        used: &[bool],
+        groups: &[Vec<usize>],
+        preds: &[OrientedBox],
+        sizes: &[[f64; 2]],
+        updated: &mut [bool],
+    ) -> Result<(), TrackError> {
+        let min_speed = self.cfg.weak_min_speed;
+        let wanted: Vec<usize> = (0..self.live.len())
+            .filter(|&i| !updated[i] && self.live[i].confirmed && min_speed >= 0.0)
+            .filter(|&i| {
+                let v = self.live[i].filter.predicted_at(input.time).velocity;
+                v[0].hypot(v[1]) > min_speed && self.travelled(i) >= WEAK_MIN_TRAVEL
+            })
+            .collect();
+        if wanted.is_empty() {
+            return Ok(());
+        }
+        let mut clustered = vec![false; centres.len()];
+        for &i in groups.iter().flatten() {
+            clustered[i] = true;
+        }
+        let mut weak: Vec<[f64; 2]> = (0..centres.len())
+            .filter(|&i| !used[i] && !clustered[i])
+            .map(|i| centres[i])
+            .collect();
+        weak.extend(ambiguous_cells(input.grid));
+        let margin = self.cfg.claim_margin;
+        for i in wanted {
+            let p = preds[i];
+            // Only cells no other track's predicted box reaches: a part of
+            // another object must not keep a phantom alive.
+            let cells: Vec<[f64; 2]> = weak
+                .iter()
+                .copied()
+                .filter(|c| p.distance_to(c[0], c[1]) <= margin)
+                .filter(|c| {
+                    preds
+                        .iter()
+                        .enumerate()
+                        .all(|(k, q)| k == i || q.distance_to(c[0], c[1]) > margin)
+                })
+                .collect();
+            if cells.is_empty() {
+                continue;
+            }
+            let Some(m) = Measurement::new(cells, None, input) else {
+                continue;
+            };
+            let a = m.anchor(self.live[i].heading, sizes[i]);
+            if (a.centre[0] - p.x).hypot(a.centre[1] - p.y) <= self.cfg.gate {
+                self.update(i, fi, input.time, &m, a)?;
+                updated[i] = true;
+            }
+        }
+        Ok(())
+    }
+
+    /// How far (m) the track's measured centre got from where it was first measured.
+    fn travelled(&self, i: usize) -> f64 {
+        let rows = &self.live[i].history.rows;
+        match (rows.first(), rows.last()) {
+            (Some(a), Some(b)) => (b.centre[0] - a.centre[0]).hypot(b.centre[1] - a.centre[1]),
+            _ => 0.0,
+        }
     }
 
     /// Claims the cells of the known objects (equipped vehicles), and records their rows.

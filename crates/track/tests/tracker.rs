@@ -65,6 +65,77 @@ fn ids(t: &Tracks) -> Vec<u64> {
     v
 }
 
+/// A pedestrian walks east at 1.4 m/s; in frames 30..55 (2.5 s, longer than
+/// the bridge; it has walked 4.2 m by then) it passes beside a parked car,
+/// where the map is uncertain and its cells decide to {S, D} instead of D.
+fn walk_past_a_parked_car(cfg: &TrackConfig) -> Tracks {
+    let mut t = Tracker::new(cfg).unwrap();
+    for k in 0..70 {
+        let b = OrientedBox::new(5.0 + 0.14 * k as f64, 12.0, 0.0, 0.6, 0.5);
+        let mut grid = grid_with(&[b]);
+        if (30..55).contains(&k) {
+            for v in grid.cells_mut() {
+                if *v == FocalSet::D {
+                    *v = FocalSet::M;
+                }
+            }
+        }
+        t.step(&FrameInput {
+            frame: k,
+            time: 0.1 * k as f64,
+            grid: &grid,
+            evidence: &[],
+            known: &[],
+        })
+        .unwrap();
+    }
+    t.finish().unwrap()
+}
+
+#[test]
+fn a_moving_track_is_continued_through_ambiguous_cells() {
+    let t = walk_past_a_parked_car(&TrackConfig::default());
+    assert_eq!(ids(&t).len(), 1, "{:?}", ids(&t));
+    assert_eq!(t.rows.len(), 70);
+    assert!(t.rows[30..55].iter().all(|r| !r.interpolated));
+    let x = t.rows[45].obox.x;
+    assert!((x - (5.0 + 0.14 * 45.0)).abs() < 0.3, "x {x}");
+    // Without weak continuation the track ends where the cells turn ambiguous.
+    let off = TrackConfig {
+        weak_min_speed: -1.0,
+        ..TrackConfig::default()
+    };
+    let t = walk_past_a_parked_car(&off);
+    assert!(t.rows.len() < 60, "{} rows", t.rows.len());
+}
+
+#[test]
+fn ambiguous_cells_never_start_a_track() {
+    let frames: Vec<CategoricalGrid> = (0..30)
+        .map(|k| {
+            let mut g = grid_with(&[OrientedBox::new(5.0 + 0.14 * k as f64, 12.0, 0.0, 0.6, 0.5)]);
+            for v in g.cells_mut() {
+                if *v == FocalSet::D {
+                    *v = FocalSet::M;
+                }
+            }
+            g
+        })
+        .collect();
+    let mut t = Tracker::new(&TrackConfig::default()).unwrap();
+    for (k, grid) in frames.iter().enumerate() {
+        t.step(&FrameInput {
+            frame: k,
+            time: 0.1 * k as f64,
+            grid,
+            evidence: &[],
+            known: &[],
+        })
+        .unwrap();
+    }
+    assert!(t.finish().unwrap().rows.is_empty());
+}
+
 #[test]
 fn a_car_driving_by_is_one_track_with_its_size_and_speed() {
     let frames: Vec<_> = (0..40)
