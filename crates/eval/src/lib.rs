@@ -11,6 +11,7 @@
 //! - Where ids exist: [`clear_mot()`] (py-motmetrics conventions),
 //!   [`identity()`] (IDF1) and [`hota()`] (TrackEval's HOTA).
 //! - [`cells`] scores grids cell by cell against a truth raster.
+//! - [`formats`] reads and writes KITTI tracking labels and MOTChallenge-style CSV.
 //! - [`Visibility`] records the returns on truth objects, for the observable-truth protocol.
 //!
 //! Units: metres, ENU, right-handed; headings in radians from +x.
@@ -22,6 +23,7 @@ mod clear_mot;
 mod dbscan;
 mod detection_metrics;
 mod error;
+pub mod formats;
 mod hota;
 mod identity;
 pub mod interpolate;
