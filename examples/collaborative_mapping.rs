@@ -5,16 +5,16 @@
 //! Run: `cargo run --release --example collaborative_mapping -- --help`.
 //! With `--recording DIR` it runs on a recording folder instead (the layout
 //! `cogrid-sim` writes, real data arranged the same way), scored against
-//! `DIR/truth/` when there is one.
+//! `DIR/truth/` when there is one. The same code as the `cogrid` binary
+//! (`cogrid run`, `cogrid simulate`), in [`cogrid::cli`].
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Parser;
-use cogrid::sim::{Scenario, Simulator};
-use cogrid::{
-    FrameSource, Pipeline, PipelineConfig, RecordingFrames, SimFrames, Truth, TruthBoxes,
-};
+use cogrid::cli;
+use cogrid::sim::Simulator;
+use cogrid::{Pipeline, SimFrames, Truth, TruthBoxes};
 
 /// Collaborative evidential grid mapping on a simulated scenario.
 #[derive(Parser)]
@@ -48,12 +48,18 @@ struct Args {
     recording: Option<PathBuf>,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::parse();
-    let config = match &args.config {
-        Some(p) => PipelineConfig::from_file(p)?,
-        None => PipelineConfig::default(),
-    };
+fn main() -> std::process::ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprint!("{}", cli::report_error(&e));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> Result<(), cli::CliError> {
+    let config = cli::run::load_config(args.config.as_deref())?;
     if args.print_config {
         print!("{}", config.to_toml_string());
         return Ok(());
@@ -64,28 +70,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         TruthBoxes::Keyframes
     };
     if let Some(dir) = &args.recording {
-        return run_recording(dir, config, which, &args.out);
+        cli::run::run_recording(dir, config, which, &args.out, true)?;
+        return Ok(());
     }
-    let mut scenario = match &args.scenario {
-        Some(p) => Scenario::from_toml_str(&std::fs::read_to_string(p)?)?,
-        None => Scenario::default(),
-    };
-    if let Some(seed) = args.seed {
-        scenario.seed = seed;
-    }
-    if let Some(d) = args.duration {
-        scenario.duration_s = d;
-    }
+    let scenario =
+        cli::simulate::load_scenario(args.scenario.as_deref(), args.seed, args.duration)?;
     let sim = Simulator::new(&scenario)?;
     if let Some(dir) = &args.write_recording {
-        let t = Instant::now();
-        let s = cogrid::sim::write_recording(&sim, dir)?;
-        cogrid::sim::write_truth(&sim, dir)?;
-        eprintln!(
-            "recording written to {} in {:.1} s: {s:?}",
-            dir.display(),
-            t.elapsed().as_secs_f64()
-        );
+        cli::simulate::write(&sim, dir)?;
     }
     let truth = Truth::from_sim(&sim, which)?;
     eprintln!(
@@ -102,35 +94,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "simulation + pipeline: {:.1} s; outputs in {}",
         t.elapsed().as_secs_f64(),
         args.out.display()
-    );
-    Ok(())
-}
-
-/// The pipeline on a recording folder, scored against its `truth/` folder if any.
-fn run_recording(
-    dir: &std::path::Path,
-    config: PipelineConfig,
-    which: TruthBoxes,
-    out: &std::path::Path,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let t = Instant::now();
-    let frames = RecordingFrames::open(dir, &config.frames)?;
-    let truth_dir = dir.join("truth");
-    let truth = if truth_dir.is_dir() {
-        let times: Vec<(u64, f64)> = (0..frames.frame_count())
-            .map(|k| (k as u64, frames.frame_time(k)))
-            .collect();
-        Some(Truth::from_dir(&truth_dir, &times, which)?)
-    } else {
-        eprintln!("{}: no truth folder, nothing is scored", dir.display());
-        None
-    };
-    let report = Pipeline::new(config)?.run(&frames, truth.as_ref(), out)?;
-    println!("{}", report.table());
-    println!(
-        "pipeline: {:.1} s; outputs in {}",
-        t.elapsed().as_secs_f64(),
-        out.display()
     );
     Ok(())
 }

@@ -50,6 +50,11 @@ impl Outputs {
         })
     }
 
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     fn opts(&self) -> RenderOptions {
         RenderOptions {
             scale: self.config.scale.max(1),

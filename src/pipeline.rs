@@ -435,6 +435,10 @@ impl FinalPass<'_, '_> {
             _ => None,
         };
         let mut pictures = Vec::new();
+        let mut masks = match outputs {
+            Some(_) => Some(crate::masks::MaskWriter::new(roi_window)?),
+            None => None,
+        };
         let mut all_objects: Vec<TrackedObject> = Vec::new();
         let mut per_frame = |k: usize, final_grid: FinalGrid<'_>| -> Result<(), PipelineError> {
             let objects: Vec<Object> = match &final_grid {
@@ -453,6 +457,14 @@ impl FinalPass<'_, '_> {
                     evidence: &f.evidence,
                     known: &f.known,
                 })?;
+            }
+            if let (Some(m), Some(f)) = (masks.as_mut(), observed.fused[k].as_ref()) {
+                match &f.fused.grid {
+                    ObservationGrid::Categorical(g) => m.add(k, g, &cat)?,
+                    ObservationGrid::Dense(g) => {
+                        m.add(k, &cogrid_grid::decision::decisions(g), &cat)?
+                    }
+                }
             }
             if let Some(out) = outputs {
                 all_objects.extend_from_slice(&tracked);
@@ -534,6 +546,9 @@ impl FinalPass<'_, '_> {
                 )
                 .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
             }
+        }
+        if let (Some(out), Some(m)) = (outputs, masks) {
+            m.finish(out.dir())?;
         }
         if let Some(out) = outputs {
             out.contact_sheet(&sheet)?;
