@@ -1,0 +1,196 @@
+//! The `cogrid` binary end to end on a short simulation (3 s): export →
+//! evaluate against itself is perfect, against the exact truth sensible;
+//! the printed defaults parse back; bad input gives a plain-words error
+//! naming the file and line, and a non-zero exit.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn cogrid(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cogrid"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let o = cogrid(dir, args);
+    assert!(
+        o.status.success(),
+        "cogrid {args:?} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+fn failure(dir: &Path, args: &[&str]) -> String {
+    let o = cogrid(dir, args);
+    assert!(!o.status.success(), "cogrid {args:?} should fail");
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(
+        !err.contains("Os {") && !err.contains("Parse {"),
+        "a Debug dump: {err}"
+    );
+    err
+}
+
+fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.extend(["--json", "-"]);
+    serde_json::from_str(&ok(dir, &a)).unwrap()
+}
+
+fn num(v: &serde_json::Value, path: &str) -> f64 {
+    v.pointer(path)
+        .and_then(|x| x.as_f64())
+        .unwrap_or_else(|| panic!("{path} missing in {v:#}"))
+}
+
+#[test]
+fn simulate_run_export_evaluate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    ok(d, &["simulate", "--duration", "3", "--out", "s"]);
+    assert!(d.join("s/truth/boxes.csv").is_file());
+    ok(d, &["run", "s", "--out", "o", "--quiet"]);
+    assert!(d.join("o/frame_masks.bin").is_file());
+    for format in ["kitti", "mot"] {
+        let file = ok(d, &["export", "o", "--format", format]);
+        let file = file.trim();
+        let e = json(d, &["evaluate", "--reference", "o", "--tracker", file]);
+        for p in [
+            "/detection/precision",
+            "/detection/recall",
+            "/detection/f1",
+            "/clear_mot/mota",
+            "/identity/idf1",
+            "/hota/hota",
+        ] {
+            assert!((num(&e, p) - 1.0).abs() < 1e-9, "{format} {p}: {e:#}");
+        }
+        assert!(e["tracker"]["objects"].as_u64().unwrap() > 0);
+        assert!(e["grid_check"]["frames_checked"].as_u64().unwrap() > 0);
+        assert_eq!(e["grid_check"]["on_free_space"], 0);
+        assert_eq!(e["grid_check"]["uncovered_reference"], 0);
+    }
+    let e = json(
+        d,
+        &[
+            "evaluate",
+            "--reference",
+            "s/truth",
+            "--tracker",
+            "o/tracks_kitti.txt",
+        ],
+    );
+    for p in [
+        "/detection/f1",
+        "/clear_mot/mota",
+        "/identity/idf1",
+        "/hota/hota",
+    ] {
+        let v = num(&e, p);
+        assert!(v > 0.0 && v < 1.0, "against truth {p} = {v}");
+    }
+    // the recording folder itself also names its truth
+    let e2 = json(
+        d,
+        &[
+            "evaluate",
+            "--reference",
+            "s",
+            "--tracker",
+            "o/tracks_mot.txt",
+        ],
+    );
+    assert_eq!(e2["detection"]["tp"], e["detection"]["tp"]);
+}
+
+#[test]
+fn printed_defaults_parse_back() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = ok(tmp.path(), &["config", "default"]);
+    assert_eq!(
+        cogrid::PipelineConfig::from_toml_str(&text).unwrap(),
+        cogrid::PipelineConfig::default()
+    );
+    let text = ok(tmp.path(), &["scenario", "default"]);
+    assert_eq!(
+        cogrid::sim::Scenario::from_toml_str(&text).unwrap(),
+        cogrid::sim::Scenario::default()
+    );
+}
+
+#[test]
+fn bad_input_in_plain_words() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::create_dir(d.join("t")).unwrap();
+    let header = "frame,time,id,class,x,y,heading,length,width,moving\n";
+    std::fs::write(
+        d.join("t/boxes.csv"),
+        format!("{header}0,0,1,car,1,2,0,4,2,1\n1,0.1,1,car,1.5,2,0,4,2,1\n"),
+    )
+    .unwrap();
+    // a missing tracker file
+    let err = failure(
+        d,
+        &["evaluate", "--reference", "t", "--tracker", "nope.txt"],
+    );
+    assert!(err.contains("cannot read nope.txt"), "{err}");
+    assert!(err.contains("caused by: "), "{err}");
+    // a malformed tracker line names file and line
+    std::fs::write(
+        d.join("bad.txt"),
+        "1,1,0,0,4,2,1,1,2,0\n2,1,0,0,four,2,1,1,2,0\n",
+    )
+    .unwrap();
+    let err = failure(
+        d,
+        &[
+            "evaluate",
+            "--reference",
+            "t",
+            "--tracker",
+            "bad.txt",
+            "--format",
+            "mot",
+        ],
+    );
+    assert!(
+        err.contains("bad.txt:2: bb_width `four` is not a number"),
+        "{err}"
+    );
+    let err = failure(d, &["simulate", "--scenario", "missing.toml", "--out", "x"]);
+    assert!(err.contains("missing.toml"), "{err}");
+    let err = failure(
+        d,
+        &["evaluate", "--reference", "nowhere", "--tracker", "bad.txt"],
+    );
+    assert!(err.contains("nowhere"), "{err}");
+    // the cause is said once
+    assert_eq!(err.matches("nowhere").count(), 1, "{err}");
+}
+
+#[test]
+fn empty_truth_gives_undefined_scores() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::create_dir(d.join("t")).unwrap();
+    std::fs::write(
+        d.join("t/boxes.csv"),
+        "frame,time,id,class,x,y,heading,length,width,moving\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("h.txt"), "1,1,0,0,4,2,1,2,1,0\n").unwrap();
+    let args = ["evaluate", "--reference", "t", "--tracker", "h.txt"];
+    let e = json(d, &args);
+    for k in ["precision", "recall", "f1"] {
+        assert!(e["detection"][k].is_null(), "{k}: {e:#}");
+        assert!(e["undefined"][format!("detection.{k}")].is_string());
+    }
+    let table = ok(d, &args);
+    assert!(table.contains('—') && !table.contains("1.000"), "{table}");
+}
