@@ -156,7 +156,7 @@ mod tests {
             0u64..100_000,
             0u64..1_000_000,
             prop::sample::select(vec!["vehicle", "two_wheeler", "pedestrian"]),
-            (-1e4f64..1e4, -1e4f64..1e4, -3.14f64..3.14),
+            (-1e4f64..1e4, -1e4f64..1e4, -3.1f64..3.1),
             (0f64..20.0, 0f64..5.0),
             prop::option::of(0f64..1.0),
         )

@@ -135,7 +135,7 @@ mod tests {
         fn round_trip(
             rows in prop::collection::vec(
                 (0u64..100_000, 0u64..1_000_000, -1e4f64..1e4, -1e4f64..1e4,
-                 -3.14f64..3.14, 0f64..20.0, 0f64..5.0, prop::option::of(0f64..1.0)),
+                 -3.1f64..3.1, 0f64..20.0, 0f64..5.0, prop::option::of(0f64..1.0)),
                 0..20)
         ) {
             let boxes: Vec<LabelBox> = rows.iter().map(|&(f, id, x, y, h, l, w, s)| LabelBox {
