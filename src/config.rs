@@ -176,9 +176,21 @@ impl PipelineConfig {
         })
     }
 
-    /// The configuration as TOML (what `--print-config` shows).
+    /// The configuration as TOML (what `--print-config` shows). Settings held
+    /// as `f32` print as written (`0.2`, not `0.20000000298023224`): a float
+    /// that an `f32` holds exactly is printed by its shortest `f32` decimal,
+    /// which reads back to the same `f32`.
+    ///
+    /// ```
+    /// let text = cogrid::PipelineConfig::default().to_toml_string();
+    /// assert!(text.contains("max_step = 0.2\n"), "{text}");
+    /// let back: cogrid::PipelineConfig = toml::from_str(&text).unwrap();
+    /// assert_eq!(back.to_toml_string(), text);
+    /// ```
     pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).expect("the configuration always serialises")
+        let mut v = toml::Value::try_from(self).expect("the configuration always serialises");
+        as_written(&mut v);
+        toml::to_string_pretty(&v).expect("a TOML value always serialises")
     }
 
     /// The filter modes to score: the configured one first, then the others if comparing.
@@ -228,5 +240,22 @@ impl PipelineConfig {
             .validate()
             .map_err(|e| PipelineError::Config(e.to_string()))?;
         Ok(())
+    }
+}
+
+/// Replaces every float that is exactly an `f32` by the shortest decimal of that `f32`.
+fn as_written(v: &mut toml::Value) {
+    match v {
+        toml::Value::Float(x) => {
+            let f = *x as f32;
+            if f64::from(f) == *x {
+                if let Ok(short) = f.to_string().parse::<f64>() {
+                    *x = short;
+                }
+            }
+        }
+        toml::Value::Array(a) => a.iter_mut().for_each(as_written),
+        toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| as_written(v)),
+        _ => {}
     }
 }
