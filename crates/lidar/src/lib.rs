@@ -7,6 +7,7 @@
 
 pub mod classes;
 mod cloud;
+pub mod deskew;
 mod error;
 pub mod formats;
 pub mod ground;

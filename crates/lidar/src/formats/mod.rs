@@ -1,8 +1,14 @@
 //! Readers and writers of scan, label, pose, time and calibration files.
 
+#[cfg(feature = "av2")]
+pub mod av2;
 pub mod calib;
+pub mod checks;
 pub mod kitti;
+pub mod kitti_sequence;
 pub mod nuscenes;
+pub mod nuscenes_info;
+pub mod nuscenes_tables;
 pub mod ouster;
 pub mod pcd;
 pub mod poses;

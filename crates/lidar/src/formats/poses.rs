@@ -55,3 +55,29 @@ pub fn write_poses(path: impl AsRef<Path>, poses: &[Isometry3<f64>]) -> Result<(
     }
     std::fs::write(path, s).map_err(|e| LidarError::io(path, e))
 }
+
+/// Builds an isometry from a unit quaternion `[w, x, y, z]` (nuScenes, AV2) and a
+/// translation. `Err` says what is wrong (the caller names the file and row): a
+/// non-finite number, or a quaternion whose norm is off 1 by more than 1e-3
+/// (a nearly unit one is normalised).
+///
+/// ```
+/// use cogrid_lidar::formats::poses::isometry_from_quaternion;
+/// let p = isometry_from_quaternion([1.0, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0]).unwrap();
+/// assert_eq!(p.translation.vector.y, 2.0);
+/// assert!(isometry_from_quaternion([2.0, 0.0, 0.0, 0.0], [0.0; 3]).is_err());
+/// ```
+pub fn isometry_from_quaternion(wxyz: [f64; 4], t: [f64; 3]) -> Result<Isometry3<f64>, String> {
+    if wxyz.iter().chain(&t).any(|v| !v.is_finite()) {
+        return Err("non-finite rotation or translation".into());
+    }
+    let q = nalgebra::Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
+    let n = q.norm();
+    if (n - 1.0).abs() > 1e-3 {
+        return Err(format!("rotation quaternion has norm {n}, not 1"));
+    }
+    Ok(Isometry3::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        UnitQuaternion::from_quaternion(q),
+    ))
+}

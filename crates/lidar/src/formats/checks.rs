@@ -1,0 +1,296 @@
+//! Pose and time checks shared by every reader: times out of order, gaps,
+//! pose jumps beyond a plausible speed or turn rate, and notes on what a reader
+//! had to assume. They are warnings, not errors: a reader returns them as a
+//! typed list ([`RecordingWarning`]) that a pipeline can put into its report.
+
+use std::fmt;
+
+use nalgebra::Isometry3;
+use serde::Serialize;
+
+/// What looks wrong (or was assumed) in a source's poses and times.
+///
+/// Serialises with a `kind` tag (`time_not_increasing`, `time_gap`, ...), so a
+/// report can list them as JSON; [`fmt::Display`] gives one plain sentence.
+///
+/// ```
+/// use cogrid_lidar::formats::checks::RecordingWarning;
+/// let w = RecordingWarning::TimeGap { source: "car".into(), scan: 7, gap_s: 0.5, period_s: 0.1 };
+/// assert!(w.to_string().contains("scan 7"));
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RecordingWarning {
+    /// Scan `scan`'s time is not after the previous scan's.
+    TimeNotIncreasing {
+        /// Source name.
+        source: String,
+        /// Scan index (0-based, in reading order).
+        scan: usize,
+        /// Its time (s).
+        time: f64,
+        /// The previous scan's time (s).
+        previous: f64,
+    },
+    /// More than the allowed multiple of the usual period between scan `scan - 1` and `scan`.
+    TimeGap {
+        /// Source name.
+        source: String,
+        /// Scan index after the gap.
+        scan: usize,
+        /// Time between the two scans (s).
+        gap_s: f64,
+        /// The usual period (median of the steps, s).
+        period_s: f64,
+    },
+    /// The pose moved faster than a plausible speed between scan `scan - 1` and `scan`.
+    PoseJump {
+        /// Source name.
+        source: String,
+        /// Scan index after the jump.
+        scan: usize,
+        /// Distance moved (m).
+        distance_m: f64,
+        /// Time between the scans (s).
+        dt_s: f64,
+        /// The limit that was passed (m/s).
+        max_speed_mps: f64,
+    },
+    /// The pose turned faster than a plausible rate between scan `scan - 1` and `scan`.
+    PoseTurn {
+        /// Source name.
+        source: String,
+        /// Scan index after the turn.
+        scan: usize,
+        /// Angle turned (rad).
+        angle_rad: f64,
+        /// Time between the scans (s).
+        dt_s: f64,
+        /// The limit that was passed (rad/s).
+        max_turn_rate_rad_s: f64,
+    },
+    /// A scan's pose had to be taken from a pose farther in time than the tolerance
+    /// (outside the pose track: the nearest end was used).
+    PoseOutsideTrack {
+        /// Source name.
+        source: String,
+        /// Scan index.
+        scan: usize,
+        /// Distance in time to the nearest pose (s).
+        offset_s: f64,
+    },
+    /// A file holds more lines or rows than the scans use (the rest is ignored).
+    UnusedEntries {
+        /// Source name.
+        source: String,
+        /// The file.
+        file: String,
+        /// Entries in the file.
+        entries: usize,
+        /// Entries used.
+        used: usize,
+    },
+    /// Something the reader assumed because the input did not say it.
+    Assumed {
+        /// Source name.
+        source: String,
+        /// What was assumed, in plain words.
+        what: String,
+    },
+}
+
+impl fmt::Display for RecordingWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use RecordingWarning::*;
+        match self {
+            TimeNotIncreasing {
+                source,
+                scan,
+                time,
+                previous,
+            } => write!(
+                f,
+                "{source}: scan {scan} at t = {time:.6} s is not after the previous scan (t = {previous:.6} s)"
+            ),
+            TimeGap {
+                source,
+                scan,
+                gap_s,
+                period_s,
+            } => write!(
+                f,
+                "{source}: {gap_s:.3} s gap before scan {scan} (usual period {period_s:.3} s)"
+            ),
+            PoseJump {
+                source,
+                scan,
+                distance_m,
+                dt_s,
+                max_speed_mps,
+            } => write!(
+                f,
+                "{source}: pose jumps {distance_m:.2} m in {dt_s:.3} s before scan {scan} (more than {max_speed_mps} m/s)"
+            ),
+            PoseTurn {
+                source,
+                scan,
+                angle_rad,
+                dt_s,
+                max_turn_rate_rad_s,
+            } => write!(
+                f,
+                "{source}: pose turns {:.1}° in {dt_s:.3} s before scan {scan} (more than {:.0}°/s)",
+                angle_rad.to_degrees(),
+                max_turn_rate_rad_s.to_degrees()
+            ),
+            PoseOutsideTrack {
+                source,
+                scan,
+                offset_s,
+            } => write!(
+                f,
+                "{source}: scan {scan} is {offset_s:.3} s outside the pose track; the nearest pose was used"
+            ),
+            UnusedEntries {
+                source,
+                file,
+                entries,
+                used,
+            } => write!(f, "{source}: {file} has {entries} entries, {used} used"),
+            Assumed { source, what } => write!(f, "{source}: assumed {what}"),
+        }
+    }
+}
+
+/// Limits of the checks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CheckParams {
+    /// Highest plausible speed (m/s); default 70 (252 km/h).
+    pub max_speed_mps: f64,
+    /// Highest plausible turn rate (rad/s); default π (180°/s).
+    pub max_turn_rate_rad_s: f64,
+    /// A step longer than this multiple of the median step is a gap; default 1.5.
+    pub gap_factor: f64,
+}
+
+impl Default for CheckParams {
+    fn default() -> Self {
+        CheckParams {
+            max_speed_mps: 70.0,
+            max_turn_rate_rad_s: std::f64::consts::PI,
+            gap_factor: 1.5,
+        }
+    }
+}
+
+/// Checks one source's scan times and poses (same length; extra entries of the
+/// longer one are ignored): times out of order, gaps, jumps and turns beyond
+/// `params`. Steps that do not go forward in time are only reported as out of
+/// order (no speed can be computed over them).
+///
+/// ```
+/// use cogrid_lidar::formats::checks::{check_poses_and_times, CheckParams, RecordingWarning};
+/// use nalgebra::{Isometry3, Vector3};
+/// let times = [0.0, 0.1, 0.2, 0.6, 0.5];
+/// let poses: Vec<_> = [0.0, 1.0, 2.0, 3.0, 200.0]
+///     .iter()
+///     .map(|&x| Isometry3::translation(x, 0.0, 0.0))
+///     .collect();
+/// let w = check_poses_and_times("car", &times, &poses, &CheckParams::default());
+/// assert!(matches!(w[0], RecordingWarning::TimeGap { scan: 3, .. }));
+/// assert!(matches!(w[1], RecordingWarning::TimeNotIncreasing { scan: 4, .. }));
+/// assert_eq!(w.len(), 2);
+/// ```
+pub fn check_poses_and_times(
+    source: &str,
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    params: &CheckParams,
+) -> Vec<RecordingWarning> {
+    let n = times.len().min(poses.len());
+    let mut steps: Vec<f64> = times[..n]
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    steps.sort_by(f64::total_cmp);
+    let period = steps.get(steps.len() / 2).copied();
+    let mut out = Vec::new();
+    for k in 1..n {
+        let dt = times[k] - times[k - 1];
+        if dt.is_nan() || dt <= 0.0 {
+            out.push(RecordingWarning::TimeNotIncreasing {
+                source: source.to_string(),
+                scan: k,
+                time: times[k],
+                previous: times[k - 1],
+            });
+            continue;
+        }
+        if let Some(p) = period {
+            if dt > params.gap_factor * p {
+                out.push(RecordingWarning::TimeGap {
+                    source: source.to_string(),
+                    scan: k,
+                    gap_s: dt,
+                    period_s: p,
+                });
+            }
+        }
+        let d = (poses[k].translation.vector - poses[k - 1].translation.vector).norm();
+        if d > params.max_speed_mps * dt {
+            out.push(RecordingWarning::PoseJump {
+                source: source.to_string(),
+                scan: k,
+                distance_m: d,
+                dt_s: dt,
+                max_speed_mps: params.max_speed_mps,
+            });
+        }
+        let a = poses[k].rotation.angle_to(&poses[k - 1].rotation);
+        if a > params.max_turn_rate_rad_s * dt {
+            out.push(RecordingWarning::PoseTurn {
+                source: source.to_string(),
+                scan: k,
+                angle_rad: a,
+                dt_s: dt,
+                max_turn_rate_rad_s: params.max_turn_rate_rad_s,
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn jumps_turns_and_clean_tracks() {
+        let p = |x: f64, yaw: f64| Isometry3::new(Vector3::new(x, 0.0, 0.0), Vector3::z() * yaw);
+        let times = [0.0, 0.1, 0.2, 0.3];
+        let clean = [p(0.0, 0.0), p(1.0, 0.01), p(2.0, 0.02), p(3.0, 0.03)];
+        assert!(check_poses_and_times("a", &times, &clean, &CheckParams::default()).is_empty());
+        let bad = [p(0.0, 0.0), p(10.0, 0.0), p(11.0, 1.0), p(12.0, 1.0)];
+        let w = check_poses_and_times("a", &times, &bad, &CheckParams::default());
+        assert!(
+            matches!(w[0], RecordingWarning::PoseJump { scan: 1, .. }),
+            "{w:?}"
+        );
+        assert!(
+            matches!(w[1], RecordingWarning::PoseTurn { scan: 2, .. }),
+            "{w:?}"
+        );
+        assert_eq!(w.len(), 2);
+        let json = serde_json::to_string(&w[0]).unwrap();
+        assert!(json.contains("\"kind\":\"pose_jump\""), "{json}");
+        // Nothing to compare: no warning, no panic.
+        assert!(check_poses_and_times("a", &[], &[], &CheckParams::default()).is_empty());
+        assert!(
+            check_poses_and_times("a", &[f64::NAN, 0.0], &clean, &CheckParams::default())
+                .iter()
+                .all(|w| matches!(w, RecordingWarning::TimeNotIncreasing { .. }))
+        );
+    }
+}
