@@ -31,6 +31,7 @@ pub use cogrid_sim as sim;
 pub use cogrid_track as track;
 
 mod config;
+pub mod convert;
 mod error;
 mod hit_priority;
 mod memory;

@@ -1,0 +1,26 @@
+//! Helpers shared by the umbrella's integration tests on the shared data folder.
+
+use std::path::PathBuf;
+
+/// The shared data folder: `$COGRID_SHARED_DATA` when set, else
+/// `<project root>/../shared/data`.
+pub fn data_root() -> PathBuf {
+    std::env::var_os("COGRID_SHARED_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data")))
+}
+
+/// `<shared data>/<sub>`, or `None` (with a printed reason) when it is absent.
+#[allow(dead_code)] // not every test binary uses it
+pub fn data(sub: &str) -> Option<PathBuf> {
+    let p = data_root().join(sub);
+    if p.exists() {
+        Some(p)
+    } else {
+        println!(
+            "skipped: {} is absent (set COGRID_SHARED_DATA)",
+            p.display()
+        );
+        None
+    }
+}
