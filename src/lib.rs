@@ -32,6 +32,7 @@ pub use cogrid_track as track;
 
 pub mod cli;
 mod config;
+pub mod convert;
 mod error;
 mod hit_priority;
 mod masks;
