@@ -6,6 +6,8 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+mod common;
+
 fn cogrid(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cogrid"))
         .current_dir(dir)
@@ -193,4 +195,51 @@ fn empty_truth_gives_undefined_scores() {
     }
     let table = ok(d, &args);
     assert!(table.contains('—') && !table.contains("1.000"), "{table}");
+}
+
+/// `cogrid convert` then `cogrid run` on the real KITTI extract and the real
+/// Argoverse 2 log: the recording they write runs end to end.
+#[test]
+fn convert_then_run_on_real_data() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let inputs = [
+        (
+            "kitti",
+            common::data("kitti-odom-00-first6"),
+            "6 scans, 745811 points",
+        ),
+        (
+            "av2",
+            common::data("av2-sensor-log-adcf7d18/adcf7d18-0510-35b0-a2fa-b4cea13a6d76"),
+            "1 scans, 100660 points",
+        ),
+    ];
+    for (format, input, expect) in inputs {
+        let Some(input) = input else { continue };
+        let rec = dir.join(format);
+        let out = ok(
+            dir,
+            &[
+                "convert",
+                format,
+                input.to_str().unwrap(),
+                "--out",
+                rec.to_str().unwrap(),
+            ],
+        );
+        assert!(out.contains(expect), "{out}");
+        let res = dir.join(format!("{format}_out"));
+        let out = ok(
+            dir,
+            &["run", rec.to_str().unwrap(), "--out", res.to_str().unwrap()],
+        );
+        assert!(out.contains("outputs in"), "{out}");
+        assert!(res.join("tracks.csv").is_file());
+        assert!(res.join("metrics.json").is_file());
+    }
+    // A missing input names it, with its cause once.
+    let err = failure(dir, &["convert", "kitti", "no/such/sequence", "--out", "x"]);
+    assert!(err.contains("no/such/sequence"), "{err}");
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }

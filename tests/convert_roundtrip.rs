@@ -206,9 +206,8 @@ fn nuscenes_tables_round_trip() {
     synthetic_nuscenes(root.path());
     let tmp = tempfile::tempdir().unwrap();
     // Two scenes: one must be chosen.
-    let e = convert::nuscenes(root.path(), tmp.path(), &ConvertOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = convert::nuscenes(root.path(), tmp.path(), &ConvertOptions::default()).unwrap_err();
+    let e = chain(&e);
     assert!(e.contains("scene.json") && e.contains("scene-A"), "{e}");
     let options = ConvertOptions {
         nuscenes_scene: Some("scene-A".into()),
@@ -239,27 +238,27 @@ fn nuscenes_tables_round_trip() {
         .unwrap()
         .replace("\"e1\"", "\"e9\"");
     std::fs::write(&t, text).unwrap();
-    let e = convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options)
-        .unwrap_err()
-        .to_string();
+    let e =
+        convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options).unwrap_err();
+    let e = chain(&e);
     assert!(
         e.contains("sample_data.json") && e.contains("row 2") && e.contains("e1"),
         "{e}"
     );
     // A row with a missing field names its row.
     std::fs::write(&t, r#"[{"token": "e0", "rotation": [1, 0, 0, 0]}]"#).unwrap();
-    let e = convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options)
-        .unwrap_err()
-        .to_string();
+    let e =
+        convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options).unwrap_err();
+    let e = chain(&e);
     assert!(
         e.contains("ego_pose.json") && e.contains("row 0") && e.contains("translation"),
         "{e}"
     );
     // Broken JSON names the line.
     std::fs::write(&t, "[\n{\"token\": \"e0\",,}\n]").unwrap();
-    let e = convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options)
-        .unwrap_err()
-        .to_string();
+    let e =
+        convert::nuscenes(root.path(), tempfile::tempdir().unwrap().path(), &options).unwrap_err();
+    let e = chain(&e);
     assert!(e.contains("ego_pose.json") && e.contains("line 2"), "{e}");
 }
 
@@ -299,4 +298,15 @@ fn av2_round_trip() {
         read_back(raw.path()).load_frame(0).unwrap()[0].cloud.xyz,
         plain.xyz
     );
+}
+
+/// An error and its causes, one line each (what the `cogrid` command prints).
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s += &format!("\ncaused by: {c}");
+        cause = c.source();
+    }
+    s
 }

@@ -11,6 +11,7 @@
 //! assert!(matches!(cli.command, cogrid::cli::Command::Config { .. }));
 //! ```
 
+pub mod convert;
 pub mod defaults;
 pub mod evaluate;
 pub mod export;
@@ -48,6 +49,8 @@ pub enum Command {
     Run(RunArgs),
     /// Simulate a recording with its truth (`DIR/truth/`).
     Simulate(SimulateArgs),
+    /// Write a KITTI sequence, a nuScenes dataroot or an Argoverse 2 log as a recording folder.
+    Convert(convert::ConvertArgs),
     /// Score a tracker's output against pseudo ground truth or exact truth.
     Evaluate(EvaluateArgs),
     /// Write a run's tracks.csv (or a truth folder's boxes) as KITTI or MOTChallenge labels.
@@ -101,6 +104,15 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// A dataset could not be converted.
+    #[error("cannot convert {input}")]
+    Convert {
+        /// The input folder.
+        input: PathBuf,
+        /// Why.
+        #[source]
+        source: crate::convert::ConvertError,
+    },
     /// Input the command cannot use (the message says which and why).
     #[error("{0}")]
     Input(String),
@@ -128,6 +140,7 @@ pub fn main_with(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => run::run(&a).map(|_| ()),
         Command::Simulate(a) => simulate::simulate(&a).map(|_| ()),
+        Command::Convert(a) => convert::convert(&a).map(|_| ()),
         Command::Evaluate(a) => evaluate::evaluate_command(&a),
         Command::Export(a) => export::export(&a).map(|_| ()),
         Command::Scenario { what } => defaults::print_scenario(what),

@@ -85,10 +85,10 @@ pub struct ConvertReport {
 #[derive(Debug, thiserror::Error)]
 pub enum ConvertError {
     /// Reading the input failed.
-    #[error("reading the input: {0}")]
+    #[error("reading the input")]
     Read(#[source] LidarError),
     /// Writing the recording failed.
-    #[error("writing the recording: {0}")]
+    #[error("writing the recording")]
     Write(#[source] LidarError),
     /// The output source folder already holds scans.
     #[error("{}: already holds scans; choose another output or source name", .0.display())]
