@@ -152,7 +152,11 @@ pub fn main_with(cli: Cli) -> Result<(), CliError> {
 /// already said (a cause whose words the line above already holds is not repeated).
 ///
 /// ```
-/// let e = cogrid::cli::CliError::read("a.csv", std::io::Error::other("gone"));
+/// let e = cogrid::cli::CliError::File {
+///     action: "read",
+///     path: "a.csv".into(),
+///     source: std::io::Error::other("gone"),
+/// };
 /// assert_eq!(cogrid::cli::report_error(&e), "error: cannot read a.csv\ncaused by: gone\n");
 /// ```
 pub fn report_error(e: &dyn std::error::Error) -> String {
