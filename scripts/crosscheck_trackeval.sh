@@ -26,6 +26,12 @@ if [ -z "${COGRID:-}" ]; then
   cargo build --release --quiet --manifest-path "$root/Cargo.toml" --bin cogrid
   COGRID="${CARGO_TARGET_DIR:-$root/target}/release/cogrid"
 fi
+# An absolute path: the script works in a temporary folder.
+case "$COGRID" in /*) ;; *) COGRID="$PWD/$COGRID" ;; esac
+if [ ! -x "$COGRID" ]; then
+  echo "crosscheck: no cogrid binary at $COGRID" >&2
+  exit 1
+fi
 work="$(mktemp -d /tmp/cogrid-crosscheck.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 start=$(date +%s)
