@@ -238,6 +238,7 @@ impl Pipeline {
             scans: observed.scans,
             points: observed.points,
             skipped: observed.skipped.clone(),
+            warnings: run_warnings(cfg, frames, n),
             unassigned_scans: frames.unassigned_scans(),
             map_geometry: *fusion.geometry(),
             map_counts: crate::report::map_counts(&map),
@@ -290,6 +291,20 @@ fn mode_name(m: FilterMode) -> &'static str {
         FilterMode::Forward => "forward",
         FilterMode::ForwardBackward => "fwd+bwd",
     }
+}
+
+/// The source's own warnings, and a run too short for any cell to become passable.
+fn run_warnings(cfg: &PipelineConfig, frames: &dyn FrameSource, n: usize) -> Vec<String> {
+    let mut w = frames.warnings();
+    // One fused observation per frame: a run of n frames has runs of at most n.
+    if (n as u64) < u64::from(cfg.map.t_f) {
+        w.push(format!(
+            "{n} frames, fewer than t_f = {}: no cell can become passable, so no dynamic \
+             object can be found (lower [map] t_f or record longer)",
+            cfg.map.t_f
+        ));
+    }
+    w
 }
 
 /// Pass 2: the background map, and which of its cells were observed at least once.

@@ -216,6 +216,9 @@ pub struct Report {
     pub points: usize,
     /// Frames reported and skipped.
     pub skipped: Vec<SkippedFrame>,
+    /// What the run found doubtful in its input or its length, in words
+    /// (the recording's pose and time checks, a run too short for the map).
+    pub warnings: Vec<String>,
     /// Scans left out of every frame by the timestamp grouping.
     pub unassigned_scans: usize,
     /// The background map's geometry.
@@ -262,6 +265,9 @@ impl Report {
             self.skipped.len(),
             self.unassigned_scans
         );
+        for w in &self.warnings {
+            s += &format!("warning: {w}\n");
+        }
         s += &format!(
             "map {} × {} cells at {} m ({:.0} m × {:.0} m): P {}  I {}  S {}  unknown {}\n",
             g.width,

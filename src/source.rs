@@ -38,6 +38,11 @@ pub trait FrameSource: Sync {
     fn unassigned_scans(&self) -> usize {
         0
     }
+    /// What the source finds doubtful in its own input (pose gaps and
+    /// jumps, times out of order, …), in words; none by default.
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// Frames of a recording folder (the layout `cogrid-sim` writes; real data arranged the same way).
@@ -101,6 +106,24 @@ impl RecordingFrames {
 impl FrameSource for RecordingFrames {
     fn sources(&self) -> &[SourceInfo] {
         &self.infos
+    }
+    /// The pose and time checks of every source folder
+    /// ([`check_poses_and_times`](cogrid_lidar::formats::checks::check_poses_and_times)).
+    fn warnings(&self) -> Vec<String> {
+        let params = cogrid_lidar::formats::checks::CheckParams::default();
+        self.recording
+            .sources()
+            .iter()
+            .flat_map(|s| {
+                cogrid_lidar::formats::checks::check_poses_and_times(
+                    &s.info().name,
+                    s.times(),
+                    s.poses(),
+                    &params,
+                )
+            })
+            .map(|w| w.to_string())
+            .collect()
     }
     fn frame_count(&self) -> usize {
         self.frames.len()

@@ -243,3 +243,47 @@ fn convert_then_run_on_real_data() {
     assert!(err.contains("no/such/sequence"), "{err}");
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
+
+/// A run shorter than t_f and a pose that jumps 1 km are warned about, on the
+/// console and in `metrics.json` `warnings[]`.
+#[test]
+fn short_runs_and_pose_jumps_are_warned_about() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    ok(d, &["simulate", "--duration", "1", "--out", "s"]);
+    let poses = std::fs::read_dir(d.join("s"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("poses.txt"))
+        .find(|p| p.is_file())
+        .expect("a source folder with poses.txt");
+    let text = std::fs::read_to_string(&poses).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut v: Vec<f64> = lines[5]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    v[3] += 1000.0;
+    lines[5] = v
+        .iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    std::fs::write(&poses, lines.join("\n") + "\n").unwrap();
+    let out = ok(d, &["run", "s", "--out", "o"]);
+    assert!(
+        out.contains("warning: 10 frames, fewer than t_f = 30"),
+        "{out}"
+    );
+    assert!(out.contains("pose jumps"), "{out}");
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/metrics.json")).unwrap()).unwrap();
+    let w = m["warnings"].as_array().unwrap();
+    assert!(
+        w.iter().any(|x| x.as_str().unwrap().contains("pose jumps")),
+        "{w:?}"
+    );
+    assert!(
+        w.iter().any(|x| x.as_str().unwrap().contains("t_f")),
+        "{w:?}"
+    );
+}
