@@ -78,6 +78,10 @@ fn run(args: Args) -> Result<(), cli::CliError> {
     let sim = Simulator::new(&scenario)?;
     if let Some(dir) = &args.write_recording {
         cli::simulate::write(&sim, dir)?;
+        // Deprecated copy kept for existing users: the truth files also in the
+        // recording's top folder, as this flag always wrote them (`truth/` is
+        // the place to read them; `cogrid simulate` writes only that).
+        cogrid::sim::write_truth(&sim, dir)?;
     }
     let truth = Truth::from_sim(&sim, which)?;
     eprintln!(

@@ -45,22 +45,22 @@ fn from_truth_box(b: &TruthBox) -> LabelBox {
 /// A run's tracks as exchange boxes.
 pub fn track_boxes(path: &Path) -> Result<Vec<LabelBox>, CliError> {
     let (rows, _) = cogrid_track::read_tracks_file(path)?;
-    Ok(rows
-        .iter()
-        .map(|r| {
-            let b = &r.obox;
-            LabelBox::new(
-                r.frame as u64,
-                r.id,
-                r.class.name(),
-                b.x,
-                b.y,
-                b.heading,
-                b.length,
-                b.width,
-            )
-        })
-        .collect())
+    Ok(rows.iter().map(track_row_box).collect())
+}
+
+/// One `tracks.csv` row as an exchange box.
+pub(crate) fn track_row_box(r: &cogrid_track::TrackRow) -> LabelBox {
+    let b = &r.obox;
+    LabelBox::new(
+        r.frame as u64,
+        r.id,
+        r.class.name(),
+        b.x,
+        b.y,
+        b.heading,
+        b.length,
+        b.width,
+    )
 }
 
 /// The boxes of a truth folder (`boxes.csv`, else `keyframes.csv` interpolated).

@@ -47,21 +47,7 @@ pub fn read(path: &Path, format: Option<Format>) -> Result<(Format, Vec<LabelBox
         Format::Mot => mot::parse(&text, path)?,
         Format::Csv if text.lines().next().is_some_and(|h| h.contains("vx")) => {
             let (rows, _) = cogrid_track::read_tracks_csv(&text, path)?;
-            rows.iter()
-                .map(|r| {
-                    let b = &r.obox;
-                    LabelBox::new(
-                        r.frame as u64,
-                        r.id,
-                        r.class.name(),
-                        b.x,
-                        b.y,
-                        b.heading,
-                        b.length,
-                        b.width,
-                    )
-                })
-                .collect()
+            rows.iter().map(super::reference::track_row_box).collect()
         }
         Format::Csv => cogrid_eval::truth::parse_csv(&text, path)?
             .iter()
