@@ -40,6 +40,8 @@ pub struct FrameObservation {
     pub returns: Vec<(u64, usize, u32)>,
     /// The equipped vehicles' boxes, from their poses and bodies.
     pub known: Vec<KnownObject>,
+    /// `(source index, digest)` of each non-empty scan ([`cogrid_lidar::PointCloud::digest`]).
+    pub digests: Vec<(usize, u64)>,
 }
 
 /// What pass 1 leaves for the next passes.
@@ -54,6 +56,8 @@ pub struct Observed {
     pub scans: usize,
     /// Points processed.
     pub points: usize,
+    /// Scans identical to the one before them, per source, in words.
+    pub stalled: Vec<String>,
 }
 
 /// The observation settings of one source: the config of its kind, with the
@@ -132,13 +136,35 @@ pub fn observe_all(
     if fused.iter().all(Option::is_none) {
         return Err(PipelineError::Empty("no frame could be observed".into()));
     }
+    let stalled = stalled_scans(frames, &fused);
     Ok(Observed {
         fused,
         map_geometry: extent.geometry()?,
         skipped,
         scans,
         points,
+        stalled,
     })
+}
+
+/// Per source, runs of frames whose scan repeats the source's scan of the
+/// frame before exactly (a skipped frame, or a frame without that source,
+/// breaks a run).
+fn stalled_scans(frames: &dyn FrameSource, fused: &[Option<FrameObservation>]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (si, info) in frames.sources().iter().enumerate() {
+        let digests: Vec<Option<u64>> = fused
+            .iter()
+            .map(|f| {
+                f.as_ref()
+                    .and_then(|f| f.digests.iter().find(|d| d.0 == si).map(|d| d.1))
+            })
+            .collect();
+        for w in cogrid_lidar::formats::checks::stalled_scans(&info.name, &digests) {
+            out.push(format!("{w} (indices are frames)"));
+        }
+    }
+    out
 }
 
 fn observe_one(
@@ -172,6 +198,11 @@ fn observe_one(
         })
         .collect();
     let points = scans.iter().map(|s| s.cloud.len()).sum();
+    let digests = scans
+        .iter()
+        .filter(|s| !s.cloud.is_empty())
+        .map(|s| (s.source, s.cloud.digest()))
+        .collect();
     let bad = |e: ObserveError, who: &str| PipelineError::BadFrame {
         frame: k,
         time,
@@ -205,6 +236,7 @@ fn observe_one(
             evidence,
             returns,
             known,
+            digests,
         },
         scans.len(),
         points,

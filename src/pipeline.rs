@@ -238,7 +238,7 @@ impl Pipeline {
             scans: observed.scans,
             points: observed.points,
             skipped: observed.skipped.clone(),
-            warnings: run_warnings(cfg, frames, n),
+            warnings: run_warnings(cfg, frames, n, &observed.stalled),
             unassigned_scans: frames.unassigned_scans(),
             map_geometry: *fusion.geometry(),
             map_counts: crate::report::map_counts(&map),
@@ -294,8 +294,14 @@ fn mode_name(m: FilterMode) -> &'static str {
 }
 
 /// The source's own warnings, and a run too short for any cell to become passable.
-fn run_warnings(cfg: &PipelineConfig, frames: &dyn FrameSource, n: usize) -> Vec<String> {
+fn run_warnings(
+    cfg: &PipelineConfig,
+    frames: &dyn FrameSource,
+    n: usize,
+    stalled: &[String],
+) -> Vec<String> {
     let mut w = frames.warnings();
+    w.extend_from_slice(stalled);
     // One fused observation per frame: a run of n frames has runs of at most n.
     if (n as u64) < u64::from(cfg.map.t_f) {
         w.push(format!(

@@ -107,21 +107,22 @@ impl FrameSource for RecordingFrames {
     fn sources(&self) -> &[SourceInfo] {
         &self.infos
     }
-    /// The pose and time checks of every source folder
+    /// What opening the folder found ([`Recording::warnings`]: skipped
+    /// folders, duplicate names, unknown sensors), then the pose and time
+    /// checks of every source folder
     /// ([`check_poses_and_times`](cogrid_lidar::formats::checks::check_poses_and_times)).
     fn warnings(&self) -> Vec<String> {
         let params = cogrid_lidar::formats::checks::CheckParams::default();
-        self.recording
-            .sources()
-            .iter()
-            .flat_map(|s| {
+        let opened = self.recording.warnings().iter().cloned();
+        opened
+            .chain(self.recording.sources().iter().flat_map(|s| {
                 cogrid_lidar::formats::checks::check_poses_and_times(
                     &s.info().name,
                     s.times(),
                     s.poses(),
                     &params,
                 )
-            })
+            }))
             .map(|w| w.to_string())
             .collect()
     }

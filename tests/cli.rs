@@ -287,3 +287,97 @@ fn short_runs_and_pose_jumps_are_warned_about() {
         "{w:?}"
     );
 }
+
+/// A recording as users break it: a scan repeated by a stalled driver, a
+/// source folder whose `source.toml` was renamed, two folders giving the same
+/// source name, a sensor name nobody knows. Each is warned about (console and
+/// `metrics.json` `warnings[]`) and the run goes on.
+#[test]
+fn broken_recordings_are_warned_about() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    ok(d, &["simulate", "--duration", "1", "--out", "s"]);
+    let s = d.join("s");
+    // vehicle1 stalls: scans 3..=5 repeat scan 2 (labels too).
+    for k in 3..=5 {
+        for (dir, ext) in [("velodyne", "bin"), ("labels", "label")] {
+            std::fs::copy(
+                s.join(format!("vehicle1/{dir}/000002.{ext}")),
+                s.join(format!("vehicle1/{dir}/{k:06}.{ext}")),
+            )
+            .unwrap();
+        }
+    }
+    // vehicle3's source.toml renamed: the folder is skipped.
+    std::fs::rename(
+        s.join("vehicle3/source.toml"),
+        s.join("vehicle3/source.toml.bak"),
+    )
+    .unwrap();
+    // vehicle2 calls itself vehicle1, with an unknown sensor.
+    let info = s.join("vehicle2/source.toml");
+    let text = std::fs::read_to_string(&info).unwrap();
+    let text = text
+        .replace("name = \"vehicle2\"", "name = \"vehicle1\"")
+        .replace("vlp32c", "lidar9000");
+    std::fs::write(&info, text).unwrap();
+
+    let out = ok(d, &["run", "s", "--out", "o"]);
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/metrics.json")).unwrap()).unwrap();
+    let w: Vec<&str> = m["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    let has = |needle: &str| {
+        assert!(
+            w.iter().any(|x| x.contains(needle)),
+            "{needle:?} not in {w:#?}"
+        );
+        assert!(out.contains(needle), "{needle:?} not printed:\n{out}");
+    };
+    has("vehicle1: 3 scan(s) from 3 to 5 repeat scan 2 exactly");
+    has("vehicle3 skipped: no source.toml, though it holds velodyne, poses.txt, times.txt");
+    has("source name \"vehicle1\" is given by 2 folders");
+    has("unknown sensor \"lidar9000\"");
+    // Only those: the untouched roadside unit is not blamed for anything.
+    assert!(!w.iter().any(|x| x.starts_with("roadside")), "{w:#?}");
+}
+
+/// Bad values in a recording's files are errors naming the file, the line
+/// and the cause: a zero rotation, a pose line of 13 numbers, an empty scan
+/// beside its labels.
+#[test]
+fn bad_recording_files_name_file_line_and_cause() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    ok(d, &["simulate", "--duration", "1", "--out", "s"]);
+    let poses = d.join("s/vehicle1/poses.txt");
+    let good = std::fs::read_to_string(&poses).unwrap();
+    let edit = |line: usize, f: &dyn Fn(&str) -> String| {
+        let mut lines: Vec<String> = good.lines().map(String::from).collect();
+        lines[line] = f(&lines[line]);
+        std::fs::write(&poses, lines.join("\n") + "\n").unwrap();
+    };
+    edit(2, &|_| "0 0 0 1 0 0 0 2 0 0 0 3".into());
+    let err = failure(d, &["run", "s", "--out", "o"]);
+    assert!(
+        err.contains("poses.txt: line 3: the 3×3 part is not a rotation"),
+        "{err}"
+    );
+    edit(2, &|l| format!("{l} 1"));
+    let err = failure(d, &["run", "s", "--out", "o"]);
+    assert!(
+        err.contains("line 3: expected 12 numbers (a row-major 3×4 [R | t]), found 13 numbers"),
+        "{err}"
+    );
+    std::fs::write(&poses, &good).unwrap();
+    std::fs::write(d.join("s/vehicle1/velodyne/000002.bin"), b"").unwrap();
+    let err = failure(d, &["run", "s", "--out", "o"]);
+    assert!(
+        err.contains("vehicle1/velodyne/000002.bin: the scan holds no points, but"),
+        "{err}"
+    );
+}

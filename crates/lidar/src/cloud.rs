@@ -47,6 +47,37 @@ impl PointCloud {
         self.intensity.push(intensity);
     }
 
+    /// A 64-bit digest of the positions and intensities, in order: equal for
+    /// identical scans, different (but for a 2⁻⁶⁴ chance) otherwise. Finds a
+    /// scan repeated by a stalled driver without keeping the scan.
+    ///
+    /// ```
+    /// use cogrid_lidar::PointCloud;
+    /// use glam::Vec3;
+    /// let mut a = PointCloud::default();
+    /// a.push(Vec3::new(1.0, 2.0, 3.0), 0.5);
+    /// let mut b = a.clone();
+    /// assert_eq!(a.digest(), b.digest());
+    /// b.xyz[0].z = 3.001;
+    /// assert_ne!(a.digest(), b.digest());
+    /// ```
+    pub fn digest(&self) -> u64 {
+        // A multiply–rotate mix (wyhash-like constants) over the raw bits.
+        const K: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut h = (self.len() as u64).wrapping_mul(K) ^ 0xA076_1D64_78BD_642F;
+        let mut mix = |v: u64| {
+            h = (h ^ v).wrapping_mul(K).rotate_left(29);
+        };
+        for p in &self.xyz {
+            mix(u64::from(p.x.to_bits()) | (u64::from(p.y.to_bits()) << 32));
+            mix(u64::from(p.z.to_bits()));
+        }
+        for i in &self.intensity {
+            mix(u64::from(i.to_bits()));
+        }
+        h ^ (h >> 31)
+    }
+
     /// `true` if per-point semantic labels are present.
     pub fn has_labels(&self) -> bool {
         !self.label.is_empty() && self.label.len() == self.len()

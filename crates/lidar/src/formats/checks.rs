@@ -97,6 +97,41 @@ pub enum RecordingWarning {
         /// What was assumed, in plain words.
         what: String,
     },
+    /// A sub-folder of the recording was not read as a source (no
+    /// `source.toml`: a renamed or missing file drops the whole source).
+    SkippedFolder {
+        /// The folder.
+        folder: String,
+        /// Why it was skipped, and what it holds.
+        reason: String,
+    },
+    /// Several source folders give the same `name` in their `source.toml`.
+    DuplicateSourceName {
+        /// The name.
+        name: String,
+        /// The folders that give it.
+        folders: Vec<String>,
+    },
+    /// `source.toml` names a sensor model this library does not know (nothing
+    /// in the pipeline depends on it; the name is kept as written).
+    UnknownSensor {
+        /// Source name.
+        source: String,
+        /// The sensor name as written.
+        sensor: String,
+        /// The names known.
+        known: Vec<String>,
+    },
+    /// Consecutive scans identical to the one before (a stalled driver repeats
+    /// its last scan: the same object seen again counts twice).
+    StalledScans {
+        /// Source name.
+        source: String,
+        /// The first repeated scan (index in the source).
+        first_scan: usize,
+        /// How many scans in a row repeat scan `first_scan - 1`.
+        repeats: usize,
+    },
 }
 
 impl fmt::Display for RecordingWarning {
@@ -158,6 +193,34 @@ impl fmt::Display for RecordingWarning {
                 used,
             } => write!(f, "{source}: {file} has {entries} entries, {used} used"),
             Assumed { source, what } => write!(f, "{source}: assumed {what}"),
+            SkippedFolder { folder, reason } => {
+                write!(f, "folder {folder} skipped: {reason}")
+            }
+            DuplicateSourceName { name, folders } => write!(
+                f,
+                "source name {name:?} is given by {} folders ({}); rename all but one",
+                folders.len(),
+                folders.join(", ")
+            ),
+            UnknownSensor {
+                source,
+                sensor,
+                known,
+            } => write!(
+                f,
+                "{source}: unknown sensor {sensor:?} (known: {}); kept as written",
+                known.join(", ")
+            ),
+            StalledScans {
+                source,
+                first_scan,
+                repeats,
+            } => write!(
+                f,
+                "{source}: {repeats} scan(s) from {first_scan} to {} repeat scan {} exactly (a stalled driver?); what they show counts again in every repeat",
+                first_scan + repeats - 1,
+                first_scan.saturating_sub(1)
+            ),
         }
     }
 }
@@ -256,6 +319,39 @@ pub fn check_poses_and_times(
                 dt_s: dt,
                 max_turn_rate_rad_s: params.max_turn_rate_rad_s,
             });
+        }
+    }
+    out
+}
+
+/// Runs of scans identical to the scan before them, from each scan's
+/// [`PointCloud::digest`](crate::PointCloud::digest) in the source's order
+/// (`None`: the scan was not read or is empty; it breaks a run and is never
+/// part of one).
+///
+/// ```
+/// use cogrid_lidar::formats::checks::{stalled_scans, RecordingWarning};
+/// let d = [Some(1), Some(2), Some(2), Some(2), Some(3), None, None];
+/// let w = stalled_scans("car", &d);
+/// assert_eq!(w, vec![RecordingWarning::StalledScans { source: "car".into(), first_scan: 2, repeats: 2 }]);
+/// ```
+pub fn stalled_scans(source: &str, digests: &[Option<u64>]) -> Vec<RecordingWarning> {
+    let mut out = Vec::new();
+    let mut k = 1;
+    while k < digests.len() {
+        let prev = digests[k - 1];
+        if prev.is_some() && digests[k] == prev {
+            let first = k;
+            while k < digests.len() && digests[k] == prev {
+                k += 1;
+            }
+            out.push(RecordingWarning::StalledScans {
+                source: source.to_string(),
+                first_scan: first,
+                repeats: k - first,
+            });
+        } else {
+            k += 1;
         }
     }
     out

@@ -18,19 +18,46 @@ pub fn read_poses(path: impl AsRef<Path>) -> Result<Vec<Isometry3<f64>>, LidarEr
         }
         let v: Result<Vec<f64>, _> = line.split_whitespace().map(str::parse::<f64>).collect();
         let v = v.map_err(|e| LidarError::malformed(path, format!("line {}: {e}", i + 1)))?;
-        if v.len() != 12 || v.iter().any(|x| !x.is_finite()) {
-            return Err(LidarError::malformed(
-                path,
-                format!(
-                    "line {}: expected 12 finite numbers, found {}",
-                    i + 1,
-                    v.len()
-                ),
-            ));
+        let bad = |what: String| LidarError::malformed(path, format!("line {}: {what}", i + 1));
+        if v.len() != 12 {
+            return Err(bad(format!(
+                "expected 12 numbers (a row-major 3×4 [R | t]), found {} numbers",
+                v.len()
+            )));
         }
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(bad(format!("number {} is {}", k + 1, v[k])));
+        }
+        check_rotation(&v).map_err(bad)?;
         poses.push(isometry_from_row_major(&v));
     }
     Ok(poses)
+}
+
+/// Largest deviation of RᵀR from the identity that still counts as a rotation
+/// (poses written with 6 significant digits stay far below it).
+pub const ROTATION_TOLERANCE: f64 = 1e-2;
+
+/// Checks that the 3×3 part of 12 row-major numbers `[R | t]` is a rotation:
+/// RᵀR within [`ROTATION_TOLERANCE`] of the identity and det R > 0. `Err` says
+/// what is wrong, in words (a zero matrix, a reflection, a scaled matrix).
+///
+/// ```
+/// use cogrid_lidar::formats::poses::check_rotation;
+/// let id = [1.0, 0.0, 0.0, 5.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+/// assert!(check_rotation(&id).is_ok());
+/// assert!(check_rotation(&[0.0; 12]).unwrap_err().contains("not a rotation"));
+/// ```
+pub fn check_rotation(v: &[f64]) -> Result<(), String> {
+    let r = Matrix3::new(v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10]);
+    let off = (r.transpose() * r - Matrix3::identity()).abs().max();
+    let det = r.determinant();
+    if off > ROTATION_TOLERANCE || det <= 0.0 {
+        return Err(format!(
+            "the 3×3 part is not a rotation (RᵀR differs from I by {off:.3}, det {det:.3})"
+        ));
+    }
+    Ok(())
 }
 
 /// Builds an isometry from 12 row-major numbers `[R | t]`, re-orthonormalising R.

@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
+use crate::formats::checks::RecordingWarning;
 use crate::formats::{kitti, poses, times};
 use crate::{LidarError, PointCloud, SensorModel};
 
@@ -184,6 +185,7 @@ pub fn label_path(source_dir: &Path, k: usize) -> PathBuf {
 pub struct Recording {
     dir: PathBuf,
     sources: Vec<RecordingSource>,
+    warnings: Vec<RecordingWarning>,
 }
 
 /// One source of a [`Recording`]: its info, poses, times and scan files.
@@ -204,11 +206,20 @@ impl Recording {
         let dir = dir.as_ref().to_path_buf();
         let entries = std::fs::read_dir(&dir).map_err(|e| LidarError::io(&dir, e))?;
         let mut folders = Vec::new();
+        let mut warnings = Vec::new();
         for entry in entries {
             let entry = entry.map_err(|e| LidarError::io(&dir, e))?;
             let path = entry.path();
-            if path.is_dir() && path.join(SOURCE_FILE).is_file() {
+            if !path.is_dir() {
+                continue;
+            }
+            if path.join(SOURCE_FILE).is_file() {
                 folders.push(path);
+            } else if let Some(reason) = skip_reason(&path) {
+                warnings.push(RecordingWarning::SkippedFolder {
+                    folder: path.display().to_string(),
+                    reason,
+                });
             }
         }
         folders.sort();
@@ -216,7 +227,54 @@ impl Recording {
             .into_iter()
             .map(|d| RecordingSource::open(&d))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Recording { dir, sources })
+        let mut by_name: std::collections::BTreeMap<&str, Vec<String>> = Default::default();
+        for s in &sources {
+            by_name
+                .entry(&s.info.name)
+                .or_default()
+                .push(s.dir.display().to_string());
+            if s.info.sensor_model().is_none() {
+                warnings.push(RecordingWarning::UnknownSensor {
+                    source: s.info.name.clone(),
+                    sensor: s.info.sensor.clone(),
+                    known: SensorModel::ALL
+                        .iter()
+                        .map(|&m| sensor_model_name(m))
+                        .collect(),
+                });
+            }
+        }
+        for (name, folders) in by_name {
+            if folders.len() > 1 {
+                warnings.push(RecordingWarning::DuplicateSourceName {
+                    name: name.to_string(),
+                    folders,
+                });
+            }
+        }
+        Ok(Recording {
+            dir,
+            sources,
+            warnings,
+        })
+    }
+
+    /// What opening found doubtful but not wrong: sub-folders skipped (no
+    /// `source.toml`), source names given twice, sensor names not known.
+    /// The per-scan pose and time checks are
+    /// [`check_poses_and_times`](crate::formats::checks::check_poses_and_times).
+    ///
+    /// ```
+    /// use cogrid_lidar::formats::recording::Recording;
+    /// let dir = std::env::temp_dir().join(format!("cogrid-rec-warn-{}", std::process::id()));
+    /// std::fs::create_dir_all(dir.join("car/velodyne")).unwrap(); // no source.toml
+    /// let rec = Recording::open(&dir).unwrap();
+    /// assert!(rec.sources().is_empty());
+    /// assert!(rec.warnings()[0].to_string().contains("no source.toml"));
+    /// std::fs::remove_dir_all(&dir).unwrap();
+    /// ```
+    pub fn warnings(&self) -> &[RecordingWarning] {
+        &self.warnings
     }
 
     /// The recording folder.
@@ -332,16 +390,54 @@ impl RecordingSource {
         if lpath.is_file() {
             let (label, instance) = kitti::read_labels(&lpath)?;
             if label.len() != cloud.len() {
-                return Err(LidarError::malformed(
-                    &lpath,
-                    format!("{} labels for {} points", label.len(), cloud.len()),
-                ));
+                // An empty scan is the scan's fault, not its labels'.
+                return Err(if cloud.is_empty() {
+                    LidarError::malformed(
+                        &path,
+                        format!(
+                            "the scan holds no points, but {} holds {} labels",
+                            lpath.display(),
+                            label.len()
+                        ),
+                    )
+                } else {
+                    LidarError::malformed(
+                        &lpath,
+                        format!(
+                            "{} labels for the {} points of {}",
+                            label.len(),
+                            cloud.len(),
+                            path.display()
+                        ),
+                    )
+                });
             }
             cloud.label = label;
             cloud.instance = instance;
         }
         Ok(cloud)
     }
+}
+
+/// Why a sub-folder without `source.toml` is worth a warning (`None` for the
+/// truth folder and hidden folders).
+fn skip_reason(path: &Path) -> Option<String> {
+    let name = path.file_name()?.to_string_lossy();
+    if name == "truth" || name.starts_with('.') {
+        return None;
+    }
+    let looks: Vec<&str> = ["velodyne", "poses.txt", "times.txt"]
+        .into_iter()
+        .filter(|f| path.join(f).exists())
+        .collect();
+    Some(if looks.is_empty() {
+        format!("no {SOURCE_FILE}")
+    } else {
+        format!(
+            "no {SOURCE_FILE}, though it holds {} (renamed?); its scans are not used",
+            looks.join(", ")
+        )
+    })
 }
 
 /// Scans `000000.bin, 000001.bin, ..` present without a gap in `<source_dir>/velodyne`.
