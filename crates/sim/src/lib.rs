@@ -39,6 +39,7 @@ pub mod caster;
 mod default_scenario;
 mod error;
 mod ground;
+pub mod overlap;
 pub mod polygon;
 pub mod reference;
 mod scan;

@@ -392,6 +392,52 @@ impl Scenario {
         {
             return bad("sensing ranges must be > 0".into());
         }
+        // Every position and angle finite, naming the object (a NaN centre
+        // would make the object vanish from the scene without a word).
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let mut placed: Vec<(String, Vec<f64>)> = Vec::new();
+        for (i, b) in self.buildings.iter().enumerate() {
+            placed.push((
+                format!("buildings[{i}]: center and heading"),
+                vec![b.center[0], b.center[1], b.heading],
+            ));
+        }
+        for (i, t) in self.trees.iter().enumerate() {
+            let v = [t.position, t.canopy_offset].concat();
+            placed.push((format!("trees[{i}]: position and canopy_offset"), v));
+        }
+        for (i, p) in self.poles.iter().enumerate() {
+            placed.push((format!("poles[{i}]: position"), p.position.to_vec()));
+        }
+        for (i, f) in self.fences.iter().enumerate() {
+            placed.push((format!("fences[{i}]: from and to"), [f.from, f.to].concat()));
+        }
+        for (i, c) in self.parked_cars.iter().enumerate() {
+            let mut v = vec![c.center[0], c.center[1], c.heading];
+            v.extend(c.present_from.iter().chain(&c.present_to));
+            placed.push((
+                format!("parked_cars[{i}]: center, heading and presence times"),
+                v,
+            ));
+        }
+        for (i, v) in self.vehicles.iter().enumerate() {
+            placed.push((
+                format!("vehicles[{i}] ({}): mount", v.name),
+                v.mount.to_vec(),
+            ));
+        }
+        for (i, r) in self.roadside.iter().enumerate() {
+            let mut v = r.position.to_vec();
+            v.push(r.heading);
+            placed.push((
+                format!("roadside[{i}] ({}): position and heading", r.name),
+                v,
+            ));
+        }
+        placed.push(("roi".into(), self.roi.iter().flatten().copied().collect()));
+        if let Some((what, _)) = placed.iter().find(|(_, v)| !finite(v)) {
+            return bad(format!("{what} must be finite numbers"));
+        }
         if self.roi.len() < 3 {
             return bad("roi needs at least three vertices".into());
         }
@@ -485,6 +531,13 @@ impl Scenario {
         }
         if self.road_users.len() + self.vehicles.len() + self.parked_cars.len() > 60_000 {
             return bad("too many road users for 16-bit instance ids".into());
+        }
+        if let Some(o) = crate::overlap::first_overlap(self) {
+            return bad(format!(
+                "{} and {} overlap by {:.2} m at t = {:.2} s (road users, equipped vehicles, \
+                 parked cars and structures must not share ground)",
+                o.a, o.b, o.depth_m, o.time
+            ));
         }
         Ok(())
     }

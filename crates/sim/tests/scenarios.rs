@@ -1,5 +1,5 @@
 //! The scenario files of `scenarios/`: each parses, is valid and
-//! overlap-free (sampled every 0.1 s over its whole length), simulates (a
+//! overlap-free (at every frame time), simulates (a
 //! 0.3 s cut at 180 azimuth steps) with scans from every source, and holds
 //! the hard case it is named after. The default scenario's TOML of the
 //! previous release (no new fields) still parses.
@@ -62,9 +62,9 @@ fn every_scenario_file_is_valid_overlap_free_and_simulates() {
         );
         let sc = Scenario::from_toml_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
         sc.validate().unwrap();
-        if let Some(o) = common::first_overlap(&sc, 0.1) {
-            panic!("{name}: {o}");
-        }
+        // validate refuses overlaps; said again here so the family files
+        // are known to pass the check, not to have skipped it.
+        assert_eq!(cogrid_sim::overlap::first_overlap(&sc), None, "{name}");
         let mut short = sc.clone();
         short.duration_s = 0.3;
         short.sensing.azimuth_steps = Some(180);
