@@ -34,6 +34,7 @@ pub mod cli;
 mod config;
 pub mod convert;
 mod error;
+pub mod frame_marks;
 mod hit_priority;
 mod masks;
 mod memory;

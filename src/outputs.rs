@@ -233,14 +233,17 @@ impl Outputs {
                 }
             };
             place(&mut obs, g)?;
-            save_png(
-                &render_categorical(&obs, &self.opts()),
-                self.dir.join(format!("fused_observation_{k:04}.png")),
-            )?;
-            save_png(
-                &render_categorical(final_grid, &self.opts()),
-                self.dir.join(format!("final_grid_{k:04}.png")),
-            )?;
+            let opts = self.opts();
+            for (grid, name) in [(&obs, "fused_observation"), (final_grid, "final_grid")] {
+                let mut img = render_categorical(grid, &opts);
+                crate::frame_marks::draw(
+                    &mut img,
+                    grid.geometry(),
+                    opts.scale,
+                    Some((k, fused.time)),
+                );
+                save_png(&img, self.dir.join(format!("{name}_{k:04}.png")))?;
+            }
         }
         let every = self.config.contact_sheet_every;
         if every > 0 && k.is_multiple_of(every) {

@@ -11,12 +11,31 @@ use image::RgbImage;
 
 use crate::PipelineError;
 
+// Overlay colours: dark or saturated, so none is near a cell colour of the
+// lightened grid beneath (every channel of those is at least 153); see the
+// test `overlay_colours_have_one_meaning`.
 const MATCHED: [u8; 3] = [0, 0, 0];
-const MISSED: [u8; 3] = [230, 190, 0];
-const TRACK: [u8; 3] = [130, 0, 200];
-const FALSE_POSITIVE: [u8; 3] = [255, 0, 255];
-const DONT_CARE: [u8; 3] = [128, 128, 128];
-const DETECTED: [u8; 3] = [255, 255, 255];
+const MISSED: [u8; 3] = [255, 0, 255];
+const DONT_CARE: [u8; 3] = [80, 80, 80];
+const DETECTED: [u8; 3] = [0, 0, 150];
+const FALSE_POSITIVE: [u8; 3] = [190, 0, 0];
+const TRACK: [u8; 3] = [0, 120, 40];
+/// The overlay symbols, in legend order.
+pub const OVERLAY: [([u8; 3], &str); 6] = [
+    (MATCHED, "TRUTH, MATCHED"),
+    (MISSED, "TRUTH, MISSED"),
+    (DONT_CARE, "TRUTH, IGNORED"),
+    (DETECTED, "CLUSTER, TRUE"),
+    (FALSE_POSITIVE, "CLUSTER, FALSE (X)"),
+    (TRACK, "TRACK (ID)"),
+];
+/// How far the grid's cell colours move toward white under the overlays.
+const LIGHTEN: f64 = 0.6;
+
+/// A cell colour lightened for the evaluation picture.
+pub fn lightened(c: [u8; 3]) -> [u8; 3] {
+    c.map(|v| (v as f64 + (255.0 - v as f64) * LIGHTEN).round() as u8)
+}
 
 /// What is drawn over the grid of frame `frame`.
 pub struct Layers<'a> {
@@ -34,11 +53,12 @@ pub struct Layers<'a> {
     pub ignored: &'a [TruthBox],
 }
 
-/// Draws `grid` (`scale` pixels per cell, north up) with the truth boxes
-/// (outline black when matched, yellow when missed), don't-care boxes (grey),
-/// clusters (white square when matched, magenta cross when a false positive,
-/// grey square when matched to don't-care truth) and tracks (violet oriented
-/// boxes with their ids), the frame and time, and a 10 m scale bar.
+/// Draws `grid` (`scale` pixels per cell, north up, its colours lightened)
+/// with the truth boxes (outline black when matched, magenta when missed),
+/// don't-care boxes (dark grey), clusters (navy square when matched, red cross
+/// when a false positive, dark grey square when matched to don't-care truth)
+/// and tracks (dark green oriented boxes with their ids), the frame marks
+/// ([`crate::frame_marks`]) and one legend for cells and symbols.
 pub fn evaluation_picture(
     grid: &CategoricalGrid,
     layers: &Layers<'_>,
@@ -53,19 +73,20 @@ pub fn evaluation_picture(
         truth,
         ignored,
     } = *layers;
-    let entries = [
-        LegendEntry::new(MATCHED, "TRUTH, MATCHED"),
-        LegendEntry::new(MISSED, "TRUTH, MISSED"),
-        LegendEntry::new(DONT_CARE, "TRUTH, IGNORED"),
-        LegendEntry::new(DETECTED, "CLUSTER, TRUE"),
-        LegendEntry::new(FALSE_POSITIVE, "CLUSTER, FALSE"),
-        LegendEntry::new(TRACK, "TRACK (ID)"),
-    ];
+    // One legend: the grid's cell colours (lightened, as drawn), then the symbols.
+    let counts = cogrid_grid::decision::ClassCounts::of(grid);
+    let mut entries: Vec<LegendEntry> =
+        cogrid_grid::render::legend_entries(&counts, cogrid_grid::render::Legend::Named)
+            .into_iter()
+            .map(|e| LegendEntry::new(lightened(e.colour), e.label))
+            .collect();
+    entries.extend(OVERLAY.iter().map(|&(c, l)| LegendEntry::new(c, l)));
     let opts = RenderOptions {
         scale,
         ..RenderOptions::default()
     };
-    let mut img = render_raster_with(grid, |&s| colour_of(s), &entries, None, &opts);
+    let footer = Some(format!("CELL {} M, NORTH UP", grid.geometry().resolution));
+    let mut img = render_raster_with(grid, |&s| lightened(colour_of(s)), &entries, footer, &opts);
     let g = *grid.geometry();
     let s = scale.max(1) as f64;
     let to_px = |x: f64, y: f64| {
@@ -182,24 +203,7 @@ pub fn evaluation_picture(
             );
         }
     }
-    // Frame, time and a 10 m scale bar, top left.
-    cogrid_grid::render::font::draw_text(
-        &mut img,
-        4,
-        4,
-        &format!("FRAME {frame}  T {time:.1} S"),
-        MATCHED,
-        2,
-    );
-    let bar = 10.0 / g.resolution * s;
-    if bar + 8.0 < w {
-        for x in 0..bar as u32 {
-            for dy in 0..3 {
-                put(&mut img, 4.0 + x as f64, 24.0 + dy as f64, MATCHED);
-            }
-        }
-        cogrid_grid::render::font::draw_text(&mut img, 4, 30, "10 M", MATCHED, 1);
-    }
+    crate::frame_marks::draw(&mut img, &g, scale, Some((frame, time)));
     let r = (2.0 * s).max(3.0);
     for (o, to) in objects.iter().zip(object_to) {
         let (x, y) = to_px(o.x, o.y);
@@ -234,4 +238,42 @@ pub fn evaluation_picture(
         }
     }
     Ok(img)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cogrid_grid::render::PALETTE;
+
+    fn dist(a: [u8; 3], b: [u8; 3]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(&x, y)| (x as f64 - y as f64).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// No overlay colour is near a cell colour as drawn (lightened) or near
+    /// another overlay colour: in RGB distance, at least 100 and 90.
+    #[test]
+    fn overlay_colours_have_one_meaning() {
+        for (c, label) in OVERLAY {
+            for (bits, &p) in PALETTE.iter().enumerate() {
+                let d = dist(c, lightened(p));
+                assert!(d >= 100.0, "{label} vs set {bits:04b}: {d:.0}");
+            }
+        }
+        for (i, (a, la)) in OVERLAY.iter().enumerate() {
+            for (b, lb) in &OVERLAY[i + 1..] {
+                let d = dist(*a, *b);
+                assert!(d >= 90.0, "{la} vs {lb}: {d:.0}");
+            }
+        }
+        // the lightened cells stay apart from each other too
+        for (i, &a) in PALETTE.iter().enumerate() {
+            for &b in &PALETTE[i + 1..] {
+                assert!(dist(lightened(a), lightened(b)) >= 15.0, "{a:?} {b:?}");
+            }
+        }
+    }
 }
