@@ -250,6 +250,18 @@ fn f(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.3}"))
 }
 
+/// Precision, recall and F1 in the table's columns; an undefined one (0/0) is "—".
+fn prf(t: &cogrid_eval::Scores) -> String {
+    let c = t.counts();
+    let g = |x: Option<f64>| x.map_or("  —  ".to_string(), |v| format!("{v:.3}"));
+    format!(
+        "{}      {}    {}",
+        g(c.checked_precision()),
+        g(c.checked_recall()),
+        g(c.checked_f1())
+    )
+}
+
 impl Report {
     /// A plain-text summary: processing figures, then the scores beside the paper's.
     pub fn table(&self) -> String {
@@ -299,11 +311,9 @@ impl Report {
             if let Some(d) = &fs.dynamic_objects {
                 let t = &d.total;
                 s += &format!(
-                    "  cogrid, dynamic, filter {:<16}      {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
+                    "  cogrid, dynamic, filter {:<16}      {}  {:>6} {:>6} {:>6}\n",
                     format!("{:?}", fs.mode),
-                    t.precision,
-                    t.recall,
-                    t.f1,
+                    prf(t),
                     t.tp,
                     t.fp,
                     t.fn_
@@ -317,8 +327,11 @@ impl Report {
         {
             let t = &d.total;
             s += &format!(
-                "  cogrid, dynamic, tracks (smoothed)            {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
-                t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
+                "  cogrid, dynamic, tracks (smoothed)            {}  {:>6} {:>6} {:>6}\n",
+                prf(t),
+                t.tp,
+                t.fp,
+                t.fn_
             );
         }
         let observable: Vec<(String, &DetectionReport)> = self
@@ -336,15 +349,22 @@ impl Report {
         for (name, d) in observable {
             let t = &d.total;
             s += &format!(
-                "  observable truth, {:<27} {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
-                name, t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
+                "  observable truth, {:<27} {}  {:>6} {:>6} {:>6}\n",
+                name,
+                prf(t),
+                t.tp,
+                t.fp,
+                t.fn_
             );
         }
         if let Some(d) = &self.static_objects {
             let t = &d.total;
             s += &format!(
-                "  cogrid, static (background map)               {:.3}      {:.3}    {:.3}  {:>6} {:>6} {:>6}\n",
-                t.precision, t.recall, t.f1, t.tp, t.fp, t.fn_
+                "  cogrid, static (background map)               {}  {:>6} {:>6} {:>6}\n",
+                prf(t),
+                t.tp,
+                t.fp,
+                t.fn_
             );
         }
         if self.filters.iter().any(|f| f.tracking.is_some()) {

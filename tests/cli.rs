@@ -286,6 +286,17 @@ fn short_runs_and_pose_jumps_are_warned_about() {
         w.iter().any(|x| x.as_str().unwrap().contains("t_f")),
         "{w:?}"
     );
+    // Nothing detected: precision is no score, printed "—" and written null
+    // with its reason, never 1.000.
+    let total = &m["filters"][0]["dynamic_objects"]["total"];
+    assert!(total["precision"].is_null(), "{total:#}");
+    assert_eq!(total["undefined"]["precision"], "no detection");
+    assert_eq!(total["recall"], 0.0);
+    let line = out
+        .lines()
+        .find(|l| l.contains("cogrid, dynamic, filter Off"))
+        .unwrap();
+    assert!(line.contains('—') && !line.contains("1.000"), "{line}");
 }
 
 /// A recording as users break it: a scan repeated by a stalled driver, a

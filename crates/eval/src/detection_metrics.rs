@@ -54,6 +54,44 @@ impl Counts {
     }
 }
 
+impl Counts {
+    /// TP / (TP + FP), `None` when there is no detection (0/0 is no score).
+    ///
+    /// ```
+    /// use cogrid_eval::Counts;
+    /// assert_eq!(Counts { tp: 0, fp: 0, fn_: 4 }.checked_precision(), None);
+    /// assert_eq!(Counts { tp: 1, fp: 1, fn_: 4 }.checked_precision(), Some(0.5));
+    /// ```
+    pub fn checked_precision(&self) -> Option<f64> {
+        (self.tp + self.fp > 0).then(|| self.precision())
+    }
+
+    /// TP / (TP + FN), `None` when there is no truth.
+    pub fn checked_recall(&self) -> Option<f64> {
+        (self.tp + self.fn_ > 0).then(|| self.recall())
+    }
+
+    /// 2TP / (2TP + FP + FN), `None` when there is neither truth nor detection.
+    pub fn checked_f1(&self) -> Option<f64> {
+        (self.tp + self.fp + self.fn_ > 0).then(|| self.f1())
+    }
+
+    /// Which scores are undefined, each with the reason in words.
+    pub fn undefined(&self) -> Vec<(&'static str, &'static str)> {
+        let mut u = Vec::new();
+        if self.checked_precision().is_none() {
+            u.push(("precision", "no detection"));
+        }
+        if self.checked_recall().is_none() {
+            u.push(("recall", "no truth"));
+        }
+        if self.checked_f1().is_none() {
+            u.push(("f1", "neither truth nor detection"));
+        }
+        u
+    }
+}
+
 impl core::ops::AddAssign for Counts {
     fn add_assign(&mut self, o: Counts) {
         self.tp += o.tp;
@@ -63,14 +101,26 @@ impl core::ops::AddAssign for Counts {
 }
 
 /// Counts with their scores, ready to serialise.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+///
+/// The `f64` scores follow [`Counts`] (1 on 0/0, so sums and comparisons stay
+/// total); serialised, an undefined score is `null` and an `undefined` object
+/// gives each such score's reason, so no report shows 1.000 for nothing.
+///
+/// ```
+/// use cogrid_eval::{DetectionAccumulator, Gate};
+/// let mut acc = DetectionAccumulator::new(Gate::default()).unwrap();
+/// acc.add_frame(0, &[], &[]).unwrap();
+/// let json = serde_json::to_value(acc.finish().total).unwrap();
+/// assert!(json["precision"].is_null());
+/// assert_eq!(json["undefined"]["recall"], "no truth");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scores {
     /// True positives.
     pub tp: usize,
     /// False positives.
     pub fp: usize,
     /// False negatives.
-    #[serde(rename = "fn")]
     pub fn_: usize,
     /// See [`Counts::precision`].
     pub precision: f64,
@@ -82,7 +132,38 @@ pub struct Scores {
     pub mean_distance: Option<f64>,
 }
 
+impl serde::Serialize for Scores {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let c = self.counts();
+        let undefined = c.undefined();
+        let fields = if undefined.is_empty() { 7 } else { 8 };
+        let mut st = ser.serialize_struct("Scores", fields)?;
+        st.serialize_field("tp", &self.tp)?;
+        st.serialize_field("fp", &self.fp)?;
+        st.serialize_field("fn", &self.fn_)?;
+        st.serialize_field("precision", &c.checked_precision())?;
+        st.serialize_field("recall", &c.checked_recall())?;
+        st.serialize_field("f1", &c.checked_f1())?;
+        st.serialize_field("mean_distance", &self.mean_distance)?;
+        if !undefined.is_empty() {
+            let map: std::collections::BTreeMap<_, _> = undefined.into_iter().collect();
+            st.serialize_field("undefined", &map)?;
+        }
+        st.end()
+    }
+}
+
 impl Scores {
+    /// The counts behind the scores.
+    pub fn counts(&self) -> Counts {
+        Counts {
+            tp: self.tp,
+            fp: self.fp,
+            fn_: self.fn_,
+        }
+    }
+
     fn new(c: Counts, distance_sum: f64) -> Scores {
         Scores {
             tp: c.tp,
