@@ -51,6 +51,12 @@ pub struct PipelineConfig {
     pub output: OutputConfig,
     /// Report, skip and count a bad frame instead of stopping on it. Default false.
     pub skip_bad_frames: bool,
+    /// Pass 1's per-frame observations go to `<out>/.spill/` in a compact
+    /// binary form and are read back by the later passes, so peak memory does
+    /// not grow with the run's length; the folder is deleted at the end.
+    /// `false` keeps them in memory: a little faster, memory grows with the
+    /// frames (about 1–3 MB per frame for the default rig). Default true.
+    pub stream_to_disk: bool,
     /// The object level (`[track]`): tracked, box-shaped, smoothed objects
     /// above the final grids of the configured filter mode (see [`TrackConfig`]).
     pub track: TrackConfig,
@@ -129,6 +135,7 @@ impl Default for PipelineConfig {
             eval: EvalConfig::default(),
             output: OutputConfig::default(),
             skip_bad_frames: false,
+            stream_to_disk: true,
             track: TrackConfig::default(),
         }
     }

@@ -45,6 +45,7 @@ mod pipeline;
 mod report;
 mod scoring;
 mod source;
+mod spill;
 mod track_scoring;
 mod tracker;
 mod truth;

@@ -10,12 +10,17 @@ use cogrid_lidar::observe::{
     fuse, fuse_with, FusedObservation, Observation, ObservationGrid, ObservationLattice,
     ObserveError, Projector, ScanInput, SensorConfig, SourceId,
 };
+use std::borrow::Cow;
+
+use cogrid_dst_core::FocalSet;
+use cogrid_grid::CategoricalGrid;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
 use cogrid_track::{collect_evidence, CellEvidence, KnownObject, OrientedBox};
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use crate::spill::Spill;
 use crate::{FrameSource, HitPriority, PipelineConfig, PipelineError};
 
 /// A frame that was reported and skipped.
@@ -28,6 +33,11 @@ pub struct SkippedFrame {
 }
 
 /// One frame's fused observations, and what the object level reads of its scans.
+///
+/// When the run streams to disk (`stream_to_disk`), the frames kept in
+/// memory hold `fused` with an empty grid and no `evidence`: both are in the
+/// spill, and the passes read them back whole.
+#[derive(Clone)]
 pub struct FrameObservation {
     /// Sources fused with [`HitPriority`]: what the map and final grids read.
     pub fused: FusedObservation,
@@ -42,12 +52,28 @@ pub struct FrameObservation {
     pub known: Vec<KnownObject>,
     /// `(source index, digest)` of each non-empty scan ([`cogrid_lidar::PointCloud::digest`]).
     pub digests: Vec<(usize, u64)>,
+    /// The geometry of `fused.grid` (kept when the grid itself is spilled).
+    pub grid_geometry: GridGeometry,
+}
+
+/// A frame's observation whole: its small parts, and its grid and evidence
+/// (borrowed from memory, or read back from the spill).
+pub struct Loaded<'a> {
+    /// The frame as kept in memory.
+    pub frame: &'a FrameObservation,
+    /// Its fused observation.
+    pub fused: Cow<'a, FusedObservation>,
+    /// Its occupied-cell evidence.
+    pub evidence: Cow<'a, [CellEvidence]>,
 }
 
 /// What pass 1 leaves for the next passes.
 pub struct Observed {
-    /// Per frame, its fused observation (`None` for a skipped frame).
+    /// Per frame, its fused observation (`None` for a skipped frame); read
+    /// whole frames through [`Observed::load`].
     pub fused: Vec<Option<FrameObservation>>,
+    /// Where the grids and evidence are, when streamed to disk.
+    spill: Option<Spill>,
     /// The deduced map geometry.
     pub map_geometry: GridGeometry,
     /// Frames reported and skipped.
@@ -58,6 +84,59 @@ pub struct Observed {
     pub points: usize,
     /// Scans identical to the one before them, per source, in words.
     pub stalled: Vec<String>,
+}
+
+impl Observed {
+    /// Frame `k` whole (`None` for a skipped frame).
+    pub fn load(&self, k: usize) -> Result<Option<Loaded<'_>>, PipelineError> {
+        let Some(frame) = self.fused[k].as_ref() else {
+            return Ok(None);
+        };
+        Ok(Some(match &self.spill {
+            None => Loaded {
+                frame,
+                fused: Cow::Borrowed(&frame.fused),
+                evidence: Cow::Borrowed(&frame.evidence),
+            },
+            Some(spill) => {
+                let (fused, evidence) = spill.read(k)?;
+                Loaded {
+                    frame,
+                    fused: Cow::Owned(fused),
+                    evidence: Cow::Owned(evidence),
+                }
+            }
+        }))
+    }
+
+    /// Calls `f(k, frame)` for every observed frame in order; frames are read
+    /// back from the spill a few at a time in parallel, ahead of `f`.
+    pub fn for_each<F>(&self, mut f: F) -> Result<(), PipelineError>
+    where
+        F: FnMut(usize, &Loaded<'_>) -> Result<(), PipelineError>,
+    {
+        let n = self.fused.len();
+        let batch = if self.spill.is_some() {
+            2 * rayon::current_num_threads().max(1)
+        } else {
+            1
+        };
+        let mut start = 0;
+        while start < n {
+            let end = (start + batch).min(n);
+            let loaded: Vec<_> = (start..end)
+                .into_par_iter()
+                .map(|k| self.load(k))
+                .collect::<Result<_, _>>()?;
+            for (k, l) in (start..end).zip(loaded) {
+                if let Some(l) = l {
+                    f(k, &l)?;
+                }
+            }
+            start = end;
+        }
+        Ok(())
+    }
 }
 
 /// The observation settings of one source: the config of its kind, with the
@@ -82,10 +161,13 @@ pub fn sensor_config(cfg: &PipelineConfig, info: &SourceInfo) -> SensorConfig {
 }
 
 /// Runs pass 1 over all frames (frames in parallel; sources of a frame in parallel).
+/// With `out` given and `cfg.stream_to_disk`, the frames' grids and evidence
+/// go to a spill under `out` as soon as each frame is observed.
 pub fn observe_all(
     cfg: &PipelineConfig,
     frames: &dyn FrameSource,
     progress: &ProgressBar,
+    out: Option<&std::path::Path>,
 ) -> Result<Observed, PipelineError> {
     let lattice = ObservationLattice::new(cfg.resolution)?;
     let projectors: Vec<Projector> = frames
@@ -97,12 +179,29 @@ pub fn observe_all(
         moving_as_dynamic: cfg.vehicle.moving_as_dynamic,
     };
     let n = frames.frame_count();
+    let spill = match (cfg.stream_to_disk, out) {
+        (true, Some(out)) => Some(Spill::create(out)?),
+        _ => None,
+    };
     let results: Vec<Result<(FrameObservation, usize, usize), PipelineError>> = (0..n)
         .into_par_iter()
         .map_init(
             || GroundSegmenter::new(cfg.ground.clone()),
             |seg, k| {
-                let r = observe_one(cfg, frames, &projectors, &classes, seg, k);
+                let mut r = observe_one(cfg, frames, &projectors, &classes, seg, k);
+                if let (Some(spill), Ok((f, _, _))) = (&spill, &mut r) {
+                    // Only the small parts stay in memory.
+                    spill.write(k, &f.fused, &f.evidence)?;
+                    f.evidence = Vec::new();
+                    f.fused.grid = ObservationGrid::Categorical(CategoricalGrid::filled(
+                        GridGeometry {
+                            width: 0,
+                            height: 0,
+                            ..f.grid_geometry
+                        },
+                        FocalSet::THETA,
+                    ));
+                }
                 progress.inc(1);
                 r
             },
@@ -115,8 +214,8 @@ pub fn observe_all(
     for (k, r) in results.into_iter().enumerate() {
         match r {
             Ok((f, s, p)) => {
-                if !f.fused.grid.geometry().is_empty() {
-                    extent.add(f.fused.grid.geometry())?;
+                if !f.grid_geometry.is_empty() {
+                    extent.add(&f.grid_geometry)?;
                 }
                 scans += s;
                 points += p;
@@ -139,6 +238,7 @@ pub fn observe_all(
     let stalled = stalled_scans(frames, &fused);
     Ok(Observed {
         fused,
+        spill,
         map_geometry: extent.geometry()?,
         skipped,
         scans,
@@ -229,6 +329,7 @@ fn observe_one(
     } else {
         (Vec::new(), Vec::new(), Vec::new())
     };
+    let grid_geometry = *fused.grid.geometry();
     Ok((
         FrameObservation {
             fused,
@@ -237,6 +338,7 @@ fn observe_one(
             returns,
             known,
             digests,
+            grid_geometry,
         },
         scans.len(),
         points,

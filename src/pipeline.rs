@@ -15,7 +15,9 @@ use cogrid_grid::{CategoricalGrid, Extent, GridGeometry, Lattice, MapGrid, Raste
 use cogrid_lidar::observe::ObservationGrid;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::observe_pass::{observe_all, FrameObservation, Observed};
+use std::sync::Arc;
+
+use crate::observe_pass::{observe_all, Loaded, Observed};
 use crate::outputs::Outputs;
 use crate::report::{FilterScores, PassTimes, Report};
 use crate::{FrameSource, ObjectTracker, PipelineConfig, PipelineError, TrackedObject, Truth};
@@ -92,7 +94,7 @@ impl Pipeline {
         // Pass 1: observations, fused per frame; map size from their extents.
         let t = Instant::now();
         let pb = self.bar(n, "observe");
-        let observed = observe_all(cfg, frames, &pb)?;
+        let observed = observe_all(cfg, frames, &pb, Some(out))?;
         pb.finish_and_clear();
         let observe_s = t.elapsed().as_secs_f64();
 
@@ -320,10 +322,11 @@ fn accumulate(
     pb: &ProgressBar,
 ) -> Result<(MapGrid, Raster<bool>), PipelineError> {
     let mut acc = RunAccumulator::new(observed.map_geometry, cfg.map)?;
-    for f in observed.fused.iter().flatten() {
-        acc.add(as_observation(&f.fused.grid))?;
+    observed.for_each(|_, l| {
+        acc.add(as_observation(&l.fused.grid))?;
         pb.inc(1);
-    }
+        Ok(())
+    })?;
     let mut seen = Raster::filled(*acc.geometry(), false);
     for (s, c) in seen.cells_mut().iter_mut().zip(acc.cells()) {
         *s = RunKind::ALL.iter().any(|&k| c.longest(k) > 0);
@@ -461,73 +464,70 @@ impl FinalPass<'_, '_> {
             None => None,
         };
         let mut all_objects: Vec<TrackedObject> = Vec::new();
-        let mut per_frame = |k: usize, final_grid: FinalGrid<'_>| -> Result<(), PipelineError> {
-            let objects: Vec<Object> = match &final_grid {
-                FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
-                FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
-                FinalGrid::Decided(_, dynamic) => extract_objects(dynamic, |&d| d, dbscan)?,
-            };
-            let tracked = tracker.step(k, &objects)?;
-            let cat = final_grid.decided();
-            scorer.add(k, &tracked, Some(&cat))?;
-            if let (Some(t), Some(f)) = (objects_tracker.as_mut(), observed.fused[k].as_ref()) {
-                t.step(&FrameInput {
-                    frame: k,
-                    time: frames.frame_time(k),
-                    grid: &cat,
-                    evidence: &f.evidence,
-                    known: &f.known,
-                })?;
-            }
-            if let (Some(m), Some(f)) = (masks.as_mut(), observed.fused[k].as_ref()) {
-                match &f.fused.grid {
-                    ObservationGrid::Categorical(g) => m.add(k, g, &cat)?,
-                    ObservationGrid::Dense(g) => {
-                        m.add(k, &cogrid_grid::decision::decisions(g), &cat)?
+        let mut per_frame =
+            |k: usize, final_grid: FinalGrid<'_>, l: &Loaded<'_>| -> Result<(), PipelineError> {
+                let objects: Vec<Object> = match &final_grid {
+                    FinalGrid::Categorical(g) => extract_objects(g, is_dynamic, dbscan)?,
+                    FinalGrid::Dense(g) => extract_objects(g, is_mostly_dynamic, dbscan)?,
+                    FinalGrid::Decided(_, dynamic) => extract_objects(dynamic, |&d| d, dbscan)?,
+                };
+                let tracked = tracker.step(k, &objects)?;
+                let cat = final_grid.decided();
+                scorer.add(k, &tracked, Some(&cat))?;
+                if let Some(t) = objects_tracker.as_mut() {
+                    t.step(&FrameInput {
+                        frame: k,
+                        time: frames.frame_time(k),
+                        grid: &cat,
+                        evidence: &l.evidence,
+                        known: &l.frame.known,
+                    })?;
+                }
+                if let Some(m) = masks.as_mut() {
+                    match &l.fused.grid {
+                        ObservationGrid::Categorical(g) => m.add(k, g, &cat)?,
+                        ObservationGrid::Dense(g) => {
+                            m.add(k, &cogrid_grid::decision::decisions(g), &cat)?
+                        }
                     }
                 }
-            }
-            if let Some(out) = outputs {
-                all_objects.extend_from_slice(&tracked);
-                if cfg.output.frames.contains(&k) {
-                    let ov = Lattice::new(cfg.resolution)?.overlap(cat.geometry(), &roi_window)?;
-                    let (truth, ignored) = scorer.truth_of(k).unwrap_or_default();
-                    pictures.push(Picture {
-                        frame: k,
-                        grid: cat.window(ov.in_a)?,
-                        objects: objects.clone(),
-                        truth,
-                        ignored,
-                    });
-                }
-                if let Some(f) = observed.fused[k].as_ref() {
+                if let Some(out) = outputs {
+                    all_objects.extend_from_slice(&tracked);
+                    if cfg.output.frames.contains(&k) {
+                        let ov =
+                            Lattice::new(cfg.resolution)?.overlap(cat.geometry(), &roi_window)?;
+                        let (truth, ignored) = scorer.truth_of(k).unwrap_or_default();
+                        pictures.push(Picture {
+                            frame: k,
+                            grid: cat.window(ov.in_a)?,
+                            objects: objects.clone(),
+                            truth,
+                            ignored,
+                        });
+                    }
                     out.frame_pictures(
                         k,
-                        f.conjunctive.as_ref().unwrap_or(&f.fused),
+                        l.frame.conjunctive.as_ref().unwrap_or(&l.fused),
                         &cat,
                         &mut sheet,
                     )?;
                 }
-            }
-            pb.inc(1);
-            Ok(())
-        };
+                pb.inc(1);
+                Ok(())
+            };
         match mode {
             FilterMode::Off => {
                 let mut buf = Raster::filled(*fusion.geometry(), FocalSet::EMPTY);
-                for (k, f) in observed.fused.iter().enumerate() {
-                    let Some(f) = f else { continue };
-                    match &f.fused.grid {
-                        ObservationGrid::Categorical(g) => {
-                            fusion.fuse_categorical_into(g, &mut buf)?;
-                            per_frame(k, FinalGrid::Categorical(&buf))?;
-                        }
-                        ObservationGrid::Dense(g) => {
-                            let m = fusion.fuse_mass(g)?;
-                            per_frame(k, FinalGrid::Dense(&m))?;
-                        }
+                observed.for_each(|k, l| match &l.fused.grid {
+                    ObservationGrid::Categorical(g) => {
+                        fusion.fuse_categorical_into(g, &mut buf)?;
+                        per_frame(k, FinalGrid::Categorical(&buf), l)
                     }
-                }
+                    ObservationGrid::Dense(g) => {
+                        let m = fusion.fuse_mass(g)?;
+                        per_frame(k, FinalGrid::Dense(&m), l)
+                    }
+                })?;
             }
             FilterMode::Forward | FilterMode::ForwardBackward => {
                 // The filter and its final grids run on the ROI's window of the map.
@@ -544,7 +544,26 @@ impl FinalPass<'_, '_> {
                     },
                     FocalSet::THETA,
                 );
-                let mut err = None;
+                let err = std::cell::RefCell::new(None);
+                let keep = |e: PipelineError| {
+                    let msg = e.to_string();
+                    *err.borrow_mut() = Some(e);
+                    cogrid_bgmap::BgmapError::Source(msg.into())
+                };
+                // The frame read last: the filter asks for frame t just before it emits t.
+                let last: std::cell::RefCell<Option<(usize, Arc<Loaded<'_>>)>> = Default::default();
+                let load = |k: usize| -> Result<Option<Arc<Loaded<'_>>>, PipelineError> {
+                    if let Some((j, l)) = last.borrow().as_ref() {
+                        if *j == k {
+                            return Ok(Some(l.clone()));
+                        }
+                    }
+                    let l = observed.load(k)?.map(Arc::new);
+                    if let Some(l) = &l {
+                        *last.borrow_mut() = Some((k, l.clone()));
+                    }
+                    Ok(l)
+                };
                 // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
                 let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
                 let mut dynamic = Raster::filled(window, false);
@@ -552,17 +571,13 @@ impl FinalPass<'_, '_> {
                     window,
                     &params,
                     observed.fused.len(),
-                    |k| Ok(ObsRef(observed.fused[k].as_ref(), &vacuous)),
+                    |k| Ok(ObsRef(load(k).map_err(keep)?, &vacuous)),
                     |k, state| {
-                        if observed.fused[k].is_none() {
+                        let Some(l) = load(k).map_err(keep)? else {
                             return Ok(());
-                        }
+                        };
                         wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
-                        per_frame(k, FinalGrid::Decided(&decided, &dynamic)).map_err(|e| {
-                            let msg = e.to_string();
-                            err = Some(e);
-                            cogrid_bgmap::BgmapError::Source(msg.into())
-                        })
+                        per_frame(k, FinalGrid::Decided(&decided, &dynamic), &l).map_err(keep)
                     },
                 )
                 .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
@@ -629,12 +644,12 @@ fn as_observation(g: &ObservationGrid) -> &dyn cogrid_bgmap::Observation {
 }
 
 /// A frame's fused observation as a bgmap observation (vacuous when skipped).
-struct ObsRef<'a>(Option<&'a FrameObservation>, &'a CategoricalGrid);
+struct ObsRef<'a>(Option<Arc<Loaded<'a>>>, &'a CategoricalGrid);
 
 impl ObsRef<'_> {
     fn inner(&self) -> &dyn cogrid_bgmap::Observation {
-        match self.0 {
-            Some(f) => as_observation(&f.fused.grid),
+        match &self.0 {
+            Some(l) => as_observation(&l.fused.grid),
             None => self.1,
         }
     }
