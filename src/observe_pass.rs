@@ -87,6 +87,11 @@ pub struct Observed {
 }
 
 impl Observed {
+    /// The spill folder, when the run streams to disk.
+    pub fn spill_dir(&self) -> Option<&std::path::Path> {
+        self.spill.as_ref().map(Spill::dir)
+    }
+
     /// Frame `k` whole (`None` for a skipped frame).
     pub fn load(&self, k: usize) -> Result<Option<Loaded<'_>>, PipelineError> {
         let Some(frame) = self.fused[k].as_ref() else {

@@ -5,7 +5,9 @@
 use std::path::Path;
 use std::time::Instant;
 
-use cogrid_bgmap::{filter_sequence, FilterMode, FilterParams, MapFusion, RunAccumulator, RunKind};
+use cogrid_bgmap::{
+    filter_sequence_spilled, FilterMode, FilterParams, MapFusion, RunAccumulator, RunKind,
+};
 use cogrid_dst_core::FocalSet;
 use cogrid_eval::{
     extract_objects, is_dynamic, is_mostly_dynamic, is_static, Dbscan, Gate, Object, Protocol,
@@ -567,10 +569,11 @@ impl FinalPass<'_, '_> {
                 // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
                 let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
                 let mut dynamic = Raster::filled(window, false);
-                filter_sequence(
+                filter_sequence_spilled(
                     window,
                     &params,
                     observed.fused.len(),
+                    observed.spill_dir(),
                     |k| Ok(ObsRef(load(k).map_err(keep)?, &vacuous)),
                     |k, state| {
                         let Some(l) = load(k).map_err(keep)? else {

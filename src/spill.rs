@@ -49,6 +49,11 @@ impl Spill {
         Ok(Spill { dir })
     }
 
+    /// The folder (other passes may put their own spills inside).
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     fn path(&self, k: usize) -> PathBuf {
         self.dir.join(format!("{k:06}.bin"))
     }

@@ -31,12 +31,15 @@
 //! geometry to a region of interest for big maps). Each observation is read
 //! about three times, through the caller's `observation(t)` closure, which may reload it
 //! from disk. Forward mode holds one grid and reads each frame once.
+//! [`filter_sequence_spilled`] puts the checkpoints on disk and caps the
+//! block at [`SPILLED_BLOCK_MAX`] frames: at most 18 grids in memory for any n.
 
 use cogrid_dst_core::rules::{Conjunctive, Rule};
 use cogrid_dst_core::Mass;
 use cogrid_grid::{GridGeometry, MassGrid, Raster};
 use rayon::prelude::*;
 
+use crate::checkpoints::Checkpoints;
 use crate::extent::Placement;
 use crate::filter::{step_row, step_with, RowScratch};
 use crate::kernels::map_priority_dense;
@@ -70,6 +73,31 @@ pub fn filter_sequence<O, F, E>(
     geometry: GridGeometry,
     params: &FilterParams,
     frames: usize,
+    observation: F,
+    emit: E,
+) -> Result<(), BgmapError>
+where
+    O: Observation,
+    F: FnMut(usize) -> Result<O, BgmapError>,
+    E: FnMut(usize, &MassGrid) -> Result<(), BgmapError>,
+{
+    filter_sequence_spilled(geometry, params, frames, None, observation, emit)
+}
+
+/// Most grids forward + backward holds in memory when its checkpoints go to
+/// disk: the block of recomputed backward states is at most this long
+/// (unless [`FilterParams::backward_checkpoint`] sets it).
+pub const SPILLED_BLOCK_MAX: usize = 16;
+
+/// [`filter_sequence`], with forward + backward's checkpoints written into a
+/// folder inside `spill` (removed at the end) when given: memory then holds
+/// at most [`SPILLED_BLOCK_MAX`] + 2 grids whatever the sequence's length,
+/// instead of about 2√n. The grids emitted are the same, bit for bit.
+pub fn filter_sequence_spilled<O, F, E>(
+    geometry: GridGeometry,
+    params: &FilterParams,
+    frames: usize,
+    spill: Option<&std::path::Path>,
     mut observation: F,
     mut emit: E,
 ) -> Result<(), BgmapError>
@@ -102,7 +130,7 @@ where
             }
             Ok(())
         }
-        FilterMode::ForwardBackward => smooth(geometry, params, frames, observation, emit),
+        FilterMode::ForwardBackward => smooth(geometry, params, frames, spill, observation, emit),
     }
 }
 
@@ -119,6 +147,7 @@ fn smooth<O, F, E>(
     geometry: GridGeometry,
     params: &FilterParams,
     n: usize,
+    spill: Option<&std::path::Path>,
     mut observation: F,
     mut emit: E,
 ) -> Result<(), BgmapError>
@@ -130,23 +159,24 @@ where
     if n == 0 {
         return Ok(());
     }
-    let k = if params.backward_checkpoint == 0 {
-        ceil_sqrt(n)
-    } else {
-        params.backward_checkpoint
+    let k = match (params.backward_checkpoint, spill) {
+        (0, None) => ceil_sqrt(n),
+        (0, Some(_)) => ceil_sqrt(n).min(SPILLED_BLOCK_MAX),
+        (k, _) => k,
     };
     let comb = params.combination;
     let tables = StepTables::new(params.ager()?, comb);
     // Sweep 1: checkpoints b_t for t = k, 2k, … < n (b_0 is never needed).
-    let mut checkpoints: Vec<MassGrid> = Vec::with_capacity(n / k);
+    // Pushed latest first: checkpoint p holds b_{(m − p)·k}, m = ⌊(n − 1)/k⌋.
+    let mut checkpoints = Checkpoints::new(spill)?;
+    let m = (n - 1) / k;
     let mut b = Raster::filled(geometry, Mass::vacuous());
     for t in (1..n).rev() {
         step_with(&tables, comb, None, &mut b, &observation(t)?)?;
         if t % k == 0 {
-            checkpoints.push(b.clone());
+            checkpoints.push(&b)?;
         }
     }
-    checkpoints.reverse(); // checkpoints[j - 1] = b_{j·k}
     let mut f = Raster::filled(geometry, Mass::vacuous());
     // block[i] = b_{start + 1 + i}, i < end − start; then s_{start + i}.
     let mut block: Vec<MassGrid> = Vec::with_capacity(k);
@@ -160,7 +190,7 @@ where
         if end == n {
             block[len - 1].cells_mut().fill(Mass::vacuous());
         } else {
-            block[len - 1].clone_from(&checkpoints[end / k - 1]);
+            checkpoints.load_into(m - end / k, &mut block[len - 1])?;
         }
         // Each backward state straight from the next one: no copies.
         for t in (start + 1..end).rev() {

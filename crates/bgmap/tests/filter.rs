@@ -397,3 +397,41 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// Checkpoints on disk and a capped block change no emitted grid: the
+    /// same bits as the in-memory run, for any length and checkpoint step.
+    #[test]
+    fn spilled_smoothing_emits_the_same_bits(
+        frames in prop::collection::vec(arb_frame(), 1..40),
+        k in prop_oneof![Just(0usize), 1usize..7],
+    ) {
+        let p = params(FilterMode::ForwardBackward, FilterCombination::ObservationPriority, k, false);
+        let dir = tempfile::tempdir().unwrap();
+        let mut spilled = Vec::new();
+        cogrid_bgmap::filter_sequence_spilled(
+            geom(),
+            &p,
+            frames.len(),
+            Some(dir.path()),
+            |t| Ok(&frames[t]),
+            |_, g| {
+                spilled.push(g.clone());
+                Ok(())
+            },
+        )
+        .unwrap();
+        // in memory with the default step (⌈√n⌉ frames): the step changes nothing
+        let memory = run(&FilterParams { backward_checkpoint: 0, ..p }, &frames);
+        prop_assert_eq!(spilled.len(), memory.len());
+        for (a, b) in spilled.iter().zip(&memory) {
+            let bits = |g: &MassGrid| -> Vec<[u32; 16]> {
+                g.cells().iter().map(|m| m.as_array().map(f32::to_bits)).collect()
+            };
+            prop_assert_eq!(bits(a), bits(b));
+        }
+        // the checkpoint folder is gone
+        prop_assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}
