@@ -6,8 +6,10 @@
 //! `off_only`: the configured filter mode only (`compare_filters = false`,
 //! mode off: what a user runs to make ground truth); `three_modes`: the
 //! default configuration (off, forward, forward + backward side by side, as
-//! the README's first command). Throughput is in frames. The per-pass times
-//! of the last iteration are printed.
+//! the README's first command). Both stream pass 1 to disk (the default);
+//! `off_only_in_memory` is `off_only` with `stream_to_disk = false`, for the
+//! cost of streaming. Throughput is in frames. The per-pass times of the last
+//! iteration are printed.
 //!
 //! `cargo bench --bench pipeline` (about 10 minutes); `COGRID_BENCH_SECONDS=10`
 //! benches the first 10 s only; `-- off_only` runs one variant.
@@ -42,9 +44,14 @@ fn pipeline(c: &mut Criterion) {
     group.sample_size(10);
     group.warm_up_time(Duration::from_secs(1));
     group.measurement_time(Duration::from_secs(30));
-    for (name, compare) in [("off_only", false), ("three_modes", true)] {
+    for (name, compare, stream) in [
+        ("off_only", false, true),
+        ("off_only_in_memory", false, false),
+        ("three_modes", true, true),
+    ] {
         let config = PipelineConfig {
             compare_filters: compare,
+            stream_to_disk: stream,
             ..PipelineConfig::default()
         };
         let p = Pipeline::new(config).unwrap().with_progress(false);

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Peak memory against the run's length: the default scenario (default rig:
-# three vehicles and a roadside unit, simulated in memory) run for 250, 1100
-# and 6000 frames (25, 110 and 600 s at 10 Hz) with the default
-# configuration, or the configuration given as $CONFIG. Prints frames, wall
+# Peak memory against the run's length: the long-drive scenario (the default
+# rig: three vehicles and a roadside unit, simulated in memory; overlap-free
+# at any length, unlike the 50 s default scenario) run for 250, 1100 and
+# 6000 frames (25, 110 and 600 s at 10 Hz) with the default configuration,
+# or the configuration given as $CONFIG ($SCENARIO for another scenario). Prints frames, wall
 # time, frames per second and peak RSS (the report's VmHWM) per run.
 #
 #   bash scripts/memory_profile.sh            # 250, 1100, 6000 frames
@@ -15,12 +16,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 FRAMES=${FRAMES:-"250 1100 6000"}
 OUT=${OUT:-$(mktemp -d)}
+mkdir -p "$OUT"
 cargo build --release --example collaborative_mapping >/dev/null
 BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/examples/collaborative_mapping"
 printf '%8s %10s %9s %12s\n' frames wall_s frames/s peak_rss_MiB
 for n in $FRAMES; do
   d=$(python3 -c "print($n / 10)")
-  args=(--duration "$d" --out "$OUT/run_$n")
+  args=(--scenario "${SCENARIO:-crates/sim/scenarios/long_drive.toml}" --duration "$d" --out "$OUT/run_$n")
   if [[ -n "${CONFIG:-}" ]]; then args+=(--config "$CONFIG"); fi
   start=$(date +%s.%N)
   "$BIN" "${args[@]}" >"$OUT/run_$n.log" 2>&1
