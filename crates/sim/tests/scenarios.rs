@@ -50,6 +50,7 @@ fn every_scenario_file_is_valid_overlap_free_and_simulates() {
         "roadside_only.toml",
         "single_vehicle.toml",
         "slope.toml",
+        "steep_slope.toml",
         "traffic_light_queue.toml",
     ] {
         assert!(names.iter().any(|n| n == expected), "missing {expected}");
@@ -296,15 +297,21 @@ fn long_drive_has_a_second_wave_after_60_s() {
 
 #[test]
 fn slope_tilts_the_ground_and_the_vehicles() {
-    let mut sc = load("slope.toml");
-    assert_eq!(sc.ground.slope_x, 0.06);
+    for (file, slope) in [("slope.toml", 0.06), ("steep_slope.toml", 0.12)] {
+        tilted(file, slope);
+    }
+}
+
+fn tilted(file: &str, slope: f64) {
+    let mut sc = load(file);
+    assert_eq!(sc.ground.slope_x, slope);
     sc.duration_s = 0.1;
     sc.sensing.azimuth_steps = Some(180);
     let sim = Simulator::new(&sc).unwrap();
     let f = sim.simulate_frame(0);
     for scan in &f.scans {
         let t = scan.true_pose.translation.vector;
-        let above = t.z - 0.06 * t.x;
+        let above = t.z - slope * t.x;
         assert!(
             (1.8..4.2).contains(&above),
             "sensor {above} m above the ground"
@@ -316,7 +323,7 @@ fn slope_tilts_the_ground_and_the_vehicles() {
     for (p, &l) in scan.cloud.xyz.iter().zip(&scan.cloud.label) {
         if l == 40 {
             let q = scan.true_pose * nalgebra::Point3::new(p.x as f64, p.y as f64, p.z as f64);
-            assert!((q.z - 0.06 * q.x).abs() < 0.15, "road point {q:?}");
+            assert!((q.z - slope * q.x).abs() < 0.15, "road point {q:?}");
             n += 1;
         }
     }
