@@ -108,13 +108,21 @@ impl FrameSource for RecordingFrames {
         &self.infos
     }
     /// What opening the folder found ([`Recording::warnings`]: skipped
-    /// folders, duplicate names, unknown sensors), then the pose and time
+    /// folders, duplicate names, unknown sensors), what the converter noted
+    /// in `source.toml` (`notes`: assumptions it made), then the pose and time
     /// checks of every source folder
     /// ([`check_poses_and_times`](cogrid_lidar::formats::checks::check_poses_and_times)).
     fn warnings(&self) -> Vec<String> {
         let params = cogrid_lidar::formats::checks::CheckParams::default();
-        let opened = self.recording.warnings().iter().cloned();
+        let opened = self.recording.warnings().iter().map(|w| w.to_string());
+        let noted = self.recording.sources().iter().flat_map(|s| {
+            s.info()
+                .notes
+                .iter()
+                .map(|n| format!("{n} (noted when the recording was converted)"))
+        });
         opened
+            .chain(noted)
             .chain(self.recording.sources().iter().flat_map(|s| {
                 cogrid_lidar::formats::checks::check_poses_and_times(
                     &s.info().name,
@@ -122,8 +130,9 @@ impl FrameSource for RecordingFrames {
                     s.poses(),
                     &params,
                 )
+                .into_iter()
+                .map(|w| w.to_string())
             }))
-            .map(|w| w.to_string())
             .collect()
     }
     fn frame_count(&self) -> usize {

@@ -236,7 +236,21 @@ fn convert_then_run_on_real_data() {
         );
         assert!(out.contains("outputs in"), "{out}");
         assert!(res.join("tracks.csv").is_file());
-        assert!(res.join("metrics.json").is_file());
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(res.join("metrics.json")).unwrap())
+                .unwrap();
+        if format == "av2" {
+            // The log has no calibration file: the converter's assumption
+            // reaches the run's warnings through source.toml's notes.
+            let w = m["warnings"].as_array().unwrap();
+            assert!(
+                w.iter().any(|x| {
+                    let x = x.as_str().unwrap();
+                    x.contains("assumed") && x.contains("noted when the recording was converted")
+                }),
+                "{w:?}"
+            );
+        }
     }
     // A missing input names it, with its cause once.
     let err = failure(dir, &["convert", "kitti", "no/such/sequence", "--out", "x"]);

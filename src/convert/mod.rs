@@ -113,9 +113,23 @@ pub(crate) struct Output {
 impl Output {
     pub(crate) fn create(
         out: &Path,
-        info: SourceInfo,
+        mut info: SourceInfo,
         warnings: Vec<RecordingWarning>,
     ) -> Result<Self, ConvertError> {
+        // What `cogrid run` cannot find again from the files goes into
+        // source.toml's notes (the pose and time checks it redoes itself).
+        info.notes = warnings
+            .iter()
+            .filter(|w| {
+                matches!(
+                    w,
+                    RecordingWarning::Assumed { .. }
+                        | RecordingWarning::UnusedEntries { .. }
+                        | RecordingWarning::PoseOutsideTrack { .. }
+                )
+            })
+            .map(|w| w.to_string())
+            .collect();
         let dir = out.join(&info.name);
         if dir.join("velodyne").join("000000.bin").exists() {
             return Err(ConvertError::OutputExists(dir));

@@ -75,6 +75,11 @@ pub struct SourceInfo {
     /// The vehicle body, for vehicles.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<VehicleBody>,
+    /// What the converter that wrote this source noted about its input and
+    /// could not say in the files (assumptions, unused entries, poses taken
+    /// from outside the pose track), in words; a run repeats them as warnings.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// The lower-case name of a sensor model as written in `source.toml` (`Vlp32c` → `vlp32c`).
@@ -97,6 +102,7 @@ impl SourceInfo {
             kind: SourceKind::Vehicle,
             sensor: sensor_model_name(model),
             vehicle: Some(body),
+            notes: Vec::new(),
         }
     }
 
@@ -107,6 +113,7 @@ impl SourceInfo {
             kind: SourceKind::Roadside,
             sensor: sensor_model_name(model),
             vehicle: None,
+            notes: Vec::new(),
         }
     }
 
