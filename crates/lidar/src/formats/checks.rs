@@ -79,6 +79,18 @@ pub enum RecordingWarning {
         /// Distance in time to the nearest pose (s).
         offset_s: f64,
     },
+    /// A scan's stamp lies farther than the tolerance from the nearest pose
+    /// sample (the pose was interpolated across a gap, or held at an end).
+    PoseTimeResidual {
+        /// Source name.
+        source: String,
+        /// Scan index.
+        scan: usize,
+        /// Time from the scan to the nearest pose sample (s).
+        residual_s: f64,
+        /// The tolerance (s).
+        tolerance_s: f64,
+    },
     /// A file holds more lines or rows than the scans use (the rest is ignored).
     UnusedEntries {
         /// Source name.
@@ -150,6 +162,15 @@ impl fmt::Display for RecordingWarning {
             } => write!(
                 f,
                 "{source}: scan {scan} is {offset_s:.3} s outside the pose track; the nearest pose was used"
+            ),
+            PoseTimeResidual {
+                source,
+                scan,
+                residual_s,
+                tolerance_s,
+            } => write!(
+                f,
+                "{source}: scan {scan} is {residual_s:.3} s from the nearest pose sample (tolerance {tolerance_s:.3} s)"
             ),
             UnusedEntries {
                 source,

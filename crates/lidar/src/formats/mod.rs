@@ -6,6 +6,8 @@ pub mod calib;
 pub mod checks;
 pub mod kitti;
 pub mod kitti_sequence;
+#[cfg(feature = "mcap")]
+pub mod mcap;
 pub mod nuscenes;
 pub mod nuscenes_info;
 pub mod nuscenes_tables;
