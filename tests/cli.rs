@@ -244,6 +244,65 @@ fn convert_then_run_on_real_data() {
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
 
+/// A ROS 2 bag with two vehicles (written by the official Python MCAP writer,
+/// see `scripts/make_mcap_fixtures.sh`) converts into two source folders that
+/// `cogrid run` goes through; the tf gap of one vehicle is warned about.
+#[cfg(feature = "mcap")]
+#[test]
+fn convert_mcap_then_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let bag = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/crates/lidar/tests/data/mcap/livox_two_vehicles.mcap"
+    );
+    let rec = dir.join("rec");
+    let o = cogrid(
+        dir,
+        &[
+            "convert",
+            "mcap",
+            bag,
+            "--out",
+            rec.to_str().unwrap(),
+            "--name",
+            "/car2=truck",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        out.contains("car1: 6 scans") && out.contains("truck: 6 scans"),
+        "{out}"
+    );
+    assert!(out.contains("deskew: "), "{out}");
+    assert!(
+        err.contains("truck: scan 3 is 0.104 s from the nearest pose sample"),
+        "{err}"
+    );
+    for s in ["car1", "truck"] {
+        let poses = std::fs::read_to_string(rec.join(s).join("poses.txt")).unwrap();
+        assert_eq!(poses.lines().count(), 6);
+    }
+    let res = dir.join("rec_out");
+    let out = ok(
+        dir,
+        &["run", rec.to_str().unwrap(), "--out", res.to_str().unwrap()],
+    );
+    assert!(out.contains("outputs in"), "{out}");
+    assert!(res.join("metrics.json").is_file());
+    // One source name for a bag of two topics is refused, naming the bag.
+    let err = failure(
+        dir,
+        &["convert", "mcap", bag, "--out", "x", "--source", "one"],
+    );
+    assert!(
+        err.contains("livox_two_vehicles.mcap") && err.contains("2 PointCloud2 topics"),
+        "{err}"
+    );
+}
+
 /// A run shorter than t_f and a pose that jumps 1 km are warned about, on the
 /// console and in `metrics.json` `warnings[]`.
 #[test]

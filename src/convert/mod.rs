@@ -2,7 +2,8 @@
 //! (`<out>/<source>/source.toml`, `velodyne/NNNNNN.bin`, `labels/`,
 //! `poses.txt` sensor → world, `times.txt`), which [`crate::RecordingFrames`]
 //! reads. One function per format: [`kitti`], [`nuscenes`], [`av2`] (with the
-//! `av2` feature).
+//! `av2` feature), [`mcap()`] (with the `mcap` feature; one source folder per
+//! PointCloud2 topic).
 //!
 //! Each writes one source folder `<out>/<name>` (the name from
 //! [`ConvertOptions::source_name`] or the format's default), refuses to write
@@ -20,11 +21,15 @@ use serde::Serialize;
 #[cfg(feature = "av2")]
 mod av2;
 mod kitti;
+#[cfg(feature = "mcap")]
+mod mcap;
 mod nuscenes;
 
 #[cfg(feature = "av2")]
 pub use av2::av2;
 pub use kitti::kitti;
+#[cfg(feature = "mcap")]
+pub use mcap::mcap;
 pub use nuscenes::nuscenes;
 
 /// What a converter may be told. The defaults suit every format.
@@ -47,6 +52,12 @@ pub struct ConvertOptions {
     pub nuscenes_channel: String,
     /// nuScenes: the scene (name or token) when the tables hold several.
     pub nuscenes_scene: Option<String>,
+    /// MCAP: the sensor model of every source (default: from the ring count).
+    pub sensor: Option<cogrid_lidar::SensorModel>,
+    /// MCAP: topics, names, world frame, match tolerance, ENU origin (its
+    /// `checks` are replaced by [`ConvertOptions::checks`]).
+    #[cfg(feature = "mcap")]
+    pub mcap: cogrid_lidar::formats::mcap::McapOptions,
 }
 
 impl Default for ConvertOptions {
@@ -58,6 +69,9 @@ impl Default for ConvertOptions {
             checks: CheckParams::default(),
             nuscenes_channel: "LIDAR_TOP".into(),
             nuscenes_scene: None,
+            sensor: None,
+            #[cfg(feature = "mcap")]
+            mcap: Default::default(),
         }
     }
 }

@@ -1,0 +1,154 @@
+//! ROS 2 bag (MCAP) → recording folder, one source folder per PointCloud2
+//! topic (feature `mcap`).
+
+use std::path::Path;
+
+use cogrid_lidar::formats::checks::RecordingWarning;
+use cogrid_lidar::formats::mcap::{open_mcap, McapOptions};
+use cogrid_lidar::formats::recording::SourceInfo;
+use cogrid_lidar::SensorModel;
+
+use super::kitti::KITTI_BODY;
+use super::{ConvertError, ConvertOptions, ConvertReport, Output};
+
+/// The sensor model of a scan by its highest ring: up to 16, 32, 64 or more
+/// beams (VLP-16, VLP-32C, HDL-64E, VLS-128); `None` without rings.
+fn model_from_rings(rings: &[u16]) -> Option<SensorModel> {
+    let beams = *rings.iter().max()? as usize + 1;
+    Some(match beams {
+        0..=16 => SensorModel::Vlp16,
+        17..=32 => SensorModel::Vlp32c,
+        33..=64 => SensorModel::Hdl64e,
+        _ => SensorModel::Vls128,
+    })
+}
+
+/// Converts a bag into `<out>/<source>` folders, one per PointCloud2 topic
+/// (see [`cogrid_lidar::formats::mcap`] for sources, poses and fields): scans
+/// in their sensor frame, motion-compensated to their stamps when
+/// `options.deskew` and the points carry times; pose sensor → world at the
+/// stamp; time = the stamp (s since the Unix epoch). The sensor model is
+/// `options.sensor` or guessed from the ring count (16/32/64/128 beams; an
+/// HDL-64E without rings), the vehicle body KITTI's; both are warned about
+/// when assumed. Reads the bag twice, one scan in memory at a time.
+///
+/// `options.source_name` names the source of a bag with one PointCloud2
+/// topic; `options.mcap.names` maps namespaces or topics to names.
+///
+/// ```no_run
+/// let reports = cogrid::convert::mcap("drive.mcap".as_ref(), "rec".as_ref(), &Default::default())?;
+/// for r in &reports { println!("{}: {} scans", r.source_dir.display(), r.scans); }
+/// # Ok::<(), cogrid::convert::ConvertError>(())
+/// ```
+pub fn mcap(
+    input: &Path,
+    out: &Path,
+    options: &ConvertOptions,
+) -> Result<Vec<ConvertReport>, ConvertError> {
+    let mut mo = McapOptions {
+        checks: options.checks,
+        ..options.mcap.clone()
+    };
+    let bag = open_mcap(input, &mo).map_err(ConvertError::Read)?;
+    if let (Some(name), [only]) = (&options.source_name, bag.sources.as_slice()) {
+        mo.names = vec![(only.topic.clone(), name.clone())];
+    } else if options.source_name.is_some() {
+        return Err(ConvertError::Empty {
+            path: input.to_path_buf(),
+            what: format!(
+                "{} PointCloud2 topics: name them by namespace or topic, not with one source name",
+                bag.sources.len()
+            ),
+        });
+    }
+    let bag = if mo.names != options.mcap.names {
+        open_mcap(input, &mo).map_err(ConvertError::Read)?
+    } else {
+        bag
+    };
+    let max = options.max_scans.unwrap_or(usize::MAX);
+    let mut outputs: Vec<Option<Output>> = (0..bag.sources.len()).map(|_| None).collect();
+    // A warning about one source goes to its report; one about another topic
+    // (a NavSatFix topic, say) to every source's.
+    let ours = |n: &str| bag.sources.iter().any(|s| s.name == n || s.topic == n);
+    let mut pending: Vec<Vec<RecordingWarning>> = bag
+        .sources
+        .iter()
+        .map(|s| {
+            bag.warnings
+                .iter()
+                .filter(|w| {
+                    let n = warning_source(w);
+                    n == s.name || n == s.topic || !ours(n)
+                })
+                .cloned()
+                .collect()
+        })
+        .collect();
+    for scan in bag.scans(options.deskew).map_err(ConvertError::Read)? {
+        let scan = scan.map_err(ConvertError::Read)?;
+        if scan.scan >= max {
+            continue;
+        }
+        let src = &bag.sources[scan.source];
+        if outputs[scan.source].is_none() {
+            let (model, assumed) = match options.sensor {
+                Some(m) => (m, None),
+                None => match model_from_rings(&scan.cloud.ring) {
+                    Some(m) => (m, Some(format!("sensor model {m:?} from the ring count"))),
+                    None => (
+                        SensorModel::Hdl64e,
+                        Some("sensor model Hdl64e (the scans have no ring field)".into()),
+                    ),
+                },
+            };
+            let w = &mut pending[scan.source];
+            if let Some(what) = assumed {
+                w.push(RecordingWarning::Assumed {
+                    source: src.name.clone(),
+                    what,
+                });
+            }
+            w.push(RecordingWarning::Assumed {
+                source: src.name.clone(),
+                what: "KITTI's vehicle body (4.5 m × 1.8 m × 1.6 m, sensor 1.73 m up): a bag does not give one".into(),
+            });
+            let info = SourceInfo::vehicle(src.name.clone(), model, KITTI_BODY);
+            outputs[scan.source] = Some(Output::create(out, info, std::mem::take(w))?);
+        }
+        let o = outputs[scan.source].as_mut().expect("created above");
+        o.write(
+            &scan.cloud,
+            &src.poses[scan.scan],
+            src.times[scan.scan],
+            scan.report.non_finite_dropped,
+            scan.deskew,
+        )?;
+    }
+    let mut reports = Vec::new();
+    for o in outputs.into_iter().flatten() {
+        reports.push(o.finish()?);
+    }
+    if reports.is_empty() {
+        return Err(ConvertError::Empty {
+            path: input.to_path_buf(),
+            what: "no scan to convert".into(),
+        });
+    }
+    Ok(reports)
+}
+
+/// The source (or topic) a warning is about.
+fn warning_source(w: &RecordingWarning) -> &str {
+    use RecordingWarning::*;
+    match w {
+        TimeNotIncreasing { source, .. }
+        | TimeGap { source, .. }
+        | PoseJump { source, .. }
+        | PoseTurn { source, .. }
+        | PoseOutsideTrack { source, .. }
+        | PoseTimeResidual { source, .. }
+        | UnusedEntries { source, .. }
+        | Assumed { source, .. } => source,
+    }
+}
