@@ -283,6 +283,9 @@ def main():
     # The full-size bag: every point.
     write_bag(os.path.join(full, "kitti-odom-00-first6.mcap"), CompressionType.ZSTD,
               velodyne_tf(scans, poses, ns_times, 1))
+    # The same, uncompressed (rosbag2's MCAP default), for the throughput bench.
+    write_bag(os.path.join(full, "kitti-odom-00-first6-uncompressed.mcap"), CompressionType.NONE,
+              velodyne_tf(scans, poses, ns_times, 1))
 
     # 2. float64 big-endian xyz, float32 intensity, poses from nav_msgs/Odometry
     #    (odom -> base_link) at twice the scan rate, lz4 chunks.

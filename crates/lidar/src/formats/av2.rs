@@ -56,7 +56,7 @@ fn column_f64(
             return Ok(None);
         };
         let base = out.len();
-        if let Some(i) = (0..a.len()).find(|&i| a.is_null(i)) {
+        if let Some(i) = first_null(a.as_ref()) {
             return Err(LidarError::malformed(
                 path,
                 format!("row {}: `{name}` is null", base + i),
@@ -120,7 +120,7 @@ fn column_i64(path: &Path, batches: &[RecordBatch], name: &str) -> Result<Vec<i6
         let a = b
             .column_by_name(name)
             .ok_or_else(|| LidarError::malformed(path, format!("no column `{name}`")))?;
-        if let Some(i) = (0..a.len()).find(|&i| a.is_null(i)) {
+        if let Some(i) = first_null(a.as_ref()) {
             return Err(LidarError::malformed(
                 path,
                 format!("row {}: `{name}` is null", out.len() + i),
@@ -143,6 +143,15 @@ fn column_i64(path: &Path, batches: &[RecordBatch], name: &str) -> Result<Vec<i6
         }
     }
     Ok(out)
+}
+
+/// The first null row of a column; the null count is looked at first, since
+/// asking every row through the `dyn Array` was a fifth of a sweep's reading.
+fn first_null(a: &dyn Array) -> Option<usize> {
+    if a.null_count() == 0 {
+        return None;
+    }
+    (0..a.len()).find(|&i| a.is_null(i))
 }
 
 fn required(path: &Path, b: &[RecordBatch], name: &str) -> Result<Vec<f64>, LidarError> {
