@@ -43,14 +43,39 @@ fn read_batches(path: &Path) -> Result<Vec<RecordBatch>, LidarError> {
         .collect()
 }
 
-/// A numeric column over all batches as f64; `None` if absent. Errors name the
+/// What a numeric column is read into: f64, or f32 for coordinates and
+/// intensities (half the memory; float16 and uint8 convert exactly either way).
+trait Num: Copy {
+    fn from_f32(v: f32) -> Self;
+    fn from_f64(v: f64) -> Self;
+}
+
+impl Num for f64 {
+    fn from_f32(v: f32) -> Self {
+        v as f64
+    }
+    fn from_f64(v: f64) -> Self {
+        v
+    }
+}
+
+impl Num for f32 {
+    fn from_f32(v: f32) -> Self {
+        v
+    }
+    fn from_f64(v: f64) -> Self {
+        v as f32
+    }
+}
+
+/// A numeric column over all batches; `None` if absent. Errors name the
 /// column and row of a null, or an unsupported type.
-fn column_f64(
+fn column<T: Num>(
     path: &Path,
     batches: &[RecordBatch],
     name: &str,
-) -> Result<Option<Vec<f64>>, LidarError> {
-    let mut out = Vec::new();
+) -> Result<Option<Vec<T>>, LidarError> {
+    let mut out: Vec<T> = Vec::new();
     for b in batches {
         let Some(a) = b.column_by_name(name) else {
             return Ok(None);
@@ -62,45 +87,49 @@ fn column_f64(
                 format!("row {}: `{name}` is null", base + i),
             ));
         }
+        out.reserve(a.len());
         match a.data_type() {
             DataType::Float16 => out.extend(
                 a.as_primitive::<Float16Type>()
                     .values()
                     .iter()
-                    .map(|v| v.to_f64()),
+                    .map(|v| T::from_f32(v.to_f32())),
             ),
             DataType::Float32 => out.extend(
                 a.as_primitive::<Float32Type>()
                     .values()
                     .iter()
-                    .map(|&v| v as f64),
+                    .map(|&v| T::from_f32(v)),
             ),
-            DataType::Float64 => {
-                out.extend(a.as_primitive::<Float64Type>().values().iter().copied())
-            }
+            DataType::Float64 => out.extend(
+                a.as_primitive::<Float64Type>()
+                    .values()
+                    .iter()
+                    .map(|&v| T::from_f64(v)),
+            ),
             DataType::UInt8 => out.extend(
                 a.as_primitive::<UInt8Type>()
                     .values()
                     .iter()
-                    .map(|&v| v as f64),
+                    .map(|&v| T::from_f32(v as f32)),
             ),
             DataType::UInt16 => out.extend(
                 a.as_primitive::<UInt16Type>()
                     .values()
                     .iter()
-                    .map(|&v| v as f64),
+                    .map(|&v| T::from_f32(v as f32)),
             ),
             DataType::Int32 => out.extend(
                 a.as_primitive::<Int32Type>()
                     .values()
                     .iter()
-                    .map(|&v| v as f64),
+                    .map(|&v| T::from_f64(v as f64)),
             ),
             DataType::Int64 => out.extend(
                 a.as_primitive::<Int64Type>()
                     .values()
                     .iter()
-                    .map(|&v| v as f64),
+                    .map(|&v| T::from_f64(v as f64)),
             ),
             t => {
                 return Err(LidarError::malformed(
@@ -111,6 +140,14 @@ fn column_f64(
         }
     }
     Ok(Some(out))
+}
+
+fn column_f64(
+    path: &Path,
+    batches: &[RecordBatch],
+    name: &str,
+) -> Result<Option<Vec<f64>>, LidarError> {
+    column::<f64>(path, batches, name)
 }
 
 /// An integer column (int64 or int32) over all batches, exact; errors if absent.
@@ -172,13 +209,13 @@ fn required(path: &Path, b: &[RecordBatch], name: &str) -> Result<Vec<f64>, Lida
 pub fn read_sweep(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), LidarError> {
     let path = path.as_ref();
     let b = read_batches(path)?;
-    let (x, y, z) = (
-        required(path, &b, "x")?,
-        required(path, &b, "y")?,
-        required(path, &b, "z")?,
-    );
-    let intensity = column_f64(path, &b, "intensity")?;
-    let ring = column_f64(path, &b, "laser_number")?;
+    let coord = |name: &str| {
+        column::<f32>(path, &b, name)?
+            .ok_or_else(|| LidarError::malformed(path, format!("no column `{name}`")))
+    };
+    let (x, y, z) = (coord("x")?, coord("y")?, coord("z")?);
+    let intensity = column::<f32>(path, &b, "intensity")?;
+    let ring = column::<f32>(path, &b, "laser_number")?;
     let offset = column_f64(path, &b, "offset_ns")?;
     if let Some(i) = ring
         .iter()
@@ -196,15 +233,24 @@ pub fn read_sweep(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), Li
         points_in_file: n,
         non_finite_dropped: 0,
     };
-    for i in 0..n {
-        let p = glam::Vec3::new(x[i] as f32, y[i] as f32, z[i] as f32);
+    let xyz: Vec<glam::Vec3> = (0..n).map(|i| glam::Vec3::new(x[i], y[i], z[i])).collect();
+    if xyz.iter().all(|p| p.is_finite()) {
+        // Every point kept (the usual case): the columns become the cloud's.
+        c.xyz = xyz;
+        c.intensity = intensity.unwrap_or_else(|| vec![0.0; n]);
+        c.ring = ring.map_or(Vec::new(), |r| r.into_iter().map(|v| v as u16).collect());
+        c.time = offset.map_or(Vec::new(), |o| {
+            o.into_iter().map(|v| (v * 1e-9) as f32).collect()
+        });
+        return Ok((c, report));
+    }
+    for (i, &p) in xyz.iter().enumerate() {
         if !p.is_finite() {
             report.non_finite_dropped += 1;
             continue;
         }
         c.xyz.push(p);
-        c.intensity
-            .push(intensity.as_ref().map_or(0.0, |v| v[i] as f32));
+        c.intensity.push(intensity.as_ref().map_or(0.0, |v| v[i]));
         if let Some(r) = &ring {
             c.ring.push(r[i] as u16);
         }
