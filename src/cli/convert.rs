@@ -15,6 +15,8 @@ use crate::convert::{ConvertOptions, ConvertReport};
 pub enum InputFormat {
     /// KITTI odometry / SemanticKITTI: `velodyne/`, `poses.txt`, `calib.txt`, `times.txt`.
     Kitti,
+    /// A KITTI raw drive: `oxts/data/`, `velodyne_points/data/`, timestamps, `calib_imu_to_velo.txt`.
+    KittiRaw,
     /// nuScenes v1.0 tables (or one `.pcd.bin` with its `sample_info.json`).
     Nuscenes,
     /// An Argoverse 2 sensor log (Arrow IPC files).
@@ -126,6 +128,9 @@ pub fn convert(a: &ConvertArgs) -> Result<Vec<ConvertReport>, CliError> {
     };
     let reports = match a.format {
         InputFormat::Kitti => crate::convert::kitti(&a.input, &a.out, &options).map(|r| vec![r]),
+        InputFormat::KittiRaw => {
+            crate::convert::kitti_raw(&a.input, &a.out, &options).map(|r| vec![r])
+        }
         InputFormat::Nuscenes => {
             crate::convert::nuscenes(&a.input, &a.out, &options).map(|r| vec![r])
         }

@@ -1,7 +1,7 @@
 //! Converters from public dataset layouts to the project's recording folder
 //! (`<out>/<source>/source.toml`, `velodyne/NNNNNN.bin`, `labels/`,
 //! `poses.txt` sensor → world, `times.txt`), which [`crate::RecordingFrames`]
-//! reads. One function per format: [`kitti`], [`nuscenes`], [`av2`] (with the
+//! reads. One function per format: [`kitti`], [`kitti_raw`], [`nuscenes`], [`av2`] (with the
 //! `av2` feature), [`mcap()`] (with the `mcap` feature; one source folder per
 //! PointCloud2 topic).
 //!
@@ -21,6 +21,7 @@ use serde::Serialize;
 #[cfg(feature = "av2")]
 mod av2;
 mod kitti;
+mod kitti_raw;
 #[cfg(feature = "mcap")]
 mod mcap;
 mod nuscenes;
@@ -28,6 +29,7 @@ mod nuscenes;
 #[cfg(feature = "av2")]
 pub use av2::av2;
 pub use kitti::kitti;
+pub use kitti_raw::kitti_raw;
 #[cfg(feature = "mcap")]
 pub use mcap::mcap;
 pub use nuscenes::nuscenes;

@@ -5,6 +5,7 @@ pub mod av2;
 pub mod calib;
 pub mod checks;
 pub mod kitti;
+pub mod kitti_raw;
 pub mod kitti_sequence;
 #[cfg(feature = "mcap")]
 pub mod mcap;
