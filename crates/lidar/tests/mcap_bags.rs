@@ -320,3 +320,83 @@ fn full_kitti_bag_matches_the_kitti_reader() {
     }
     assert_eq!(n, 745_811);
 }
+
+/// A PointCloud2 message by hand (little-endian CDR): one point of three
+/// float32 fields at `offsets`, `point_step` 12.
+fn one_point_cloud(offsets: [u32; 3]) -> Vec<u8> {
+    let mut m = vec![0u8, 1, 0, 0];
+    let pad = |m: &mut Vec<u8>| {
+        while (m.len() - 4) % 4 != 0 {
+            m.push(0)
+        }
+    };
+    let u32_ = |m: &mut Vec<u8>, v: u32| {
+        pad(m);
+        m.extend_from_slice(&v.to_le_bytes());
+    };
+    let string = |m: &mut Vec<u8>, s: &str| {
+        u32_(m, s.len() as u32 + 1);
+        m.extend_from_slice(s.as_bytes());
+        m.push(0);
+    };
+    u32_(&mut m, 100);
+    u32_(&mut m, 0);
+    string(&mut m, "lidar");
+    u32_(&mut m, 1); // height
+    u32_(&mut m, 1); // width
+    u32_(&mut m, 3);
+    for (name, o) in ["x", "y", "z"].iter().zip(offsets) {
+        string(&mut m, name);
+        u32_(&mut m, o);
+        m.push(7);
+        u32_(&mut m, 1);
+    }
+    m.push(0); // little endian
+    u32_(&mut m, 12);
+    u32_(&mut m, 12);
+    u32_(&mut m, 12);
+    for v in [1.0f32, 2.0, 3.0] {
+        m.extend_from_slice(&v.to_le_bytes());
+    }
+    m.push(1);
+    m
+}
+
+/// A message that cannot be decoded is named by topic and index on it.
+#[test]
+fn a_bad_message_is_named_by_topic_and_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("bad.mcap");
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    let schema = w
+        .add_schema("sensor_msgs/msg/PointCloud2", "ros2msg", b"")
+        .unwrap();
+    let ch = w
+        .add_channel(schema, "/bad/points", "cdr", &Default::default())
+        .unwrap();
+    for (k, offsets) in [[0, 4, 8], [0, 4, 8], [0, 4, 20]].into_iter().enumerate() {
+        let header = mcap::records::MessageHeader {
+            channel_id: ch,
+            sequence: k as u32,
+            log_time: 100_000_000_000 + k as u64,
+            publish_time: 0,
+        };
+        w.write_to_known_channel(&header, &one_point_cloud(offsets))
+            .unwrap();
+    }
+    w.finish().unwrap();
+    drop(w);
+    let e = open_mcap(&path, &McapOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bad.mcap")
+            && e.contains("byte")
+            && e.contains("/bad/points message 2 (log time 100000000002 ns)")
+            && e.contains("field `z` (offset 20, 4 bytes) does not fit in point_step 12"),
+        "{e}"
+    );
+}

@@ -358,16 +358,21 @@ struct ScanTopic {
 /// points), builds each source's poses and runs the checks. Errors name the
 /// file, topic, message index and byte.
 ///
-/// ```no_run
+/// ```
 /// use cogrid_lidar::formats::mcap::{open_mcap, McapOptions};
-/// let bag = open_mcap("drive.mcap", &McapOptions::default())?;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mcap/livox_two_vehicles.mcap");
+/// let bag = open_mcap(path, &McapOptions::default())?;
 /// for s in &bag.sources {
 ///     println!("{}: {} scans from {} in {}", s.name, s.times.len(), s.topic, s.world_frame);
 /// }
+/// assert_eq!(bag.sources.len(), 2);
+/// let mut points = 0;
 /// for scan in bag.scans(true)? {
 ///     let scan = scan?;
-///     println!("{} points", scan.cloud.len());
+///     points += scan.cloud.len();
+///     assert!(scan.deskew.is_some(), "Livox points carry their times");
 /// }
+/// assert_eq!(points, 7461 + 6782);
 /// # Ok::<(), cogrid_lidar::LidarError>(())
 /// ```
 pub fn open_mcap(path: impl AsRef<Path>, options: &McapOptions) -> Result<McapBag, LidarError> {
