@@ -326,7 +326,7 @@ fn full_kitti_bag_matches_the_kitti_reader() {
 fn one_point_cloud(offsets: [u32; 3]) -> Vec<u8> {
     let mut m = vec![0u8, 1, 0, 0];
     let pad = |m: &mut Vec<u8>| {
-        while (m.len() - 4) % 4 != 0 {
+        while !(m.len() - 4).is_multiple_of(4) {
             m.push(0)
         }
     };
