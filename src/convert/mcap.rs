@@ -78,7 +78,7 @@ pub fn mcap(
             bag.warnings
                 .iter()
                 .filter(|w| {
-                    let n = warning_source(w);
+                    let n = w.source().unwrap_or_default();
                     n == s.name || n == s.topic || !ours(n)
                 })
                 .cloned()
@@ -136,19 +136,4 @@ pub fn mcap(
         });
     }
     Ok(reports)
-}
-
-/// The source (or topic) a warning is about.
-fn warning_source(w: &RecordingWarning) -> &str {
-    use RecordingWarning::*;
-    match w {
-        TimeNotIncreasing { source, .. }
-        | TimeGap { source, .. }
-        | PoseJump { source, .. }
-        | PoseTurn { source, .. }
-        | PoseOutsideTrack { source, .. }
-        | PoseTimeResidual { source, .. }
-        | UnusedEntries { source, .. }
-        | Assumed { source, .. } => source,
-    }
 }

@@ -142,6 +142,7 @@ impl Output {
                     RecordingWarning::Assumed { .. }
                         | RecordingWarning::UnusedEntries { .. }
                         | RecordingWarning::PoseOutsideTrack { .. }
+                        | RecordingWarning::PoseTimeResidual { .. }
                 )
             })
             .map(|w| w.to_string())

@@ -146,6 +146,33 @@ pub enum RecordingWarning {
     },
 }
 
+impl RecordingWarning {
+    /// The source the warning is about (`None` for warnings about the
+    /// recording folder as a whole: skipped folders, duplicate names).
+    ///
+    /// ```
+    /// use cogrid_lidar::formats::checks::RecordingWarning;
+    /// let w = RecordingWarning::Assumed { source: "car".into(), what: "a mount".into() };
+    /// assert_eq!(w.source(), Some("car"));
+    /// ```
+    pub fn source(&self) -> Option<&str> {
+        use RecordingWarning::*;
+        match self {
+            TimeNotIncreasing { source, .. }
+            | TimeGap { source, .. }
+            | PoseJump { source, .. }
+            | PoseTurn { source, .. }
+            | PoseOutsideTrack { source, .. }
+            | PoseTimeResidual { source, .. }
+            | UnusedEntries { source, .. }
+            | Assumed { source, .. }
+            | UnknownSensor { source, .. }
+            | StalledScans { source, .. } => Some(source),
+            SkippedFolder { .. } | DuplicateSourceName { .. } => None,
+        }
+    }
+}
+
 impl fmt::Display for RecordingWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use RecordingWarning::*;
