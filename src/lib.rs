@@ -34,7 +34,6 @@ pub mod cli;
 mod config;
 pub mod convert;
 mod error;
-mod hit_priority;
 mod masks;
 mod memory;
 mod observe_pass;
@@ -50,9 +49,10 @@ mod truth;
 
 /// Moved to [`cogrid_bgmap::uncertain_borders`] (a background-map post-process); kept here for existing callers.
 pub use cogrid_bgmap::uncertain_borders;
+/// Moved to [`cogrid_dst_core::rules::HitPriority`] (a combination rule); kept here for existing callers.
+pub use cogrid_dst_core::rules::HitPriority;
 pub use config::{EvalConfig, OutputConfig, PipelineConfig};
 pub use error::PipelineError;
-pub use hit_priority::HitPriority;
 pub use masks::{FrameMask, FrameMasks, MaskCode, MaskSidecar, MaskWriter};
 pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};

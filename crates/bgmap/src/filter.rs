@@ -50,9 +50,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::extent::Placement;
-use crate::kernels::map_priority_dense;
 use crate::step_tables::StepTables;
 use crate::{BgmapError, Observation};
+use cogrid_dst_core::rules::one_set::map_priority_dense;
 
 /// Which temporal filtering [`crate::filter_sequence`] applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]

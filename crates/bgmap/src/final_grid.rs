@@ -25,18 +25,18 @@
 //! The `_into` variants reuse an output buffer (no 4 MB / 256 MB allocation
 //! per frame).
 
+use cogrid_dst_core::decision::label as decide;
 use cogrid_dst_core::rules::categorical::map_priority_slice;
 #[cfg(doc)]
 use cogrid_dst_core::rules::MapPriority;
 use cogrid_dst_core::{decision, FocalSet, Mass};
 use cogrid_grid::convert::refine_map;
-use cogrid_grid::decision::decide;
 use cogrid_grid::{CategoricalGrid, GridGeometry, MapGrid, MassGrid, Raster};
 use rayon::prelude::*;
 
 use crate::extent::Placement;
-use crate::kernels::map_priority_categorical_map;
 use crate::{BgmapError, Observation};
+use cogrid_dst_core::rules::one_set::map_priority as map_priority_categorical_map;
 
 /// The refined background map, ready to fuse with observation grids.
 ///
@@ -176,7 +176,7 @@ impl MapFusion {
     /// The final grid's decision layer and its dynamic mask, in one pass,
     /// without materialising the dense final grid: with `fin` the result of
     /// [`MapFusion::fuse_mass`]`(obs)`, fills `decided[i] =
-    /// cogrid_grid::decision::decide(&fin[i])` (what
+    /// cogrid_dst_core::decision::label(&fin[i])` (what
     /// [`cogrid_grid::decision::decisions`] gives) and `dynamic[i] =
     /// cogrid_dst_core::decision::mostly(&fin[i], FocalSet::D)` — Bel(D) > 0.5,
     /// i.e. m(D) > 0.5, the "mostly dynamic" test of the object extraction.

@@ -46,7 +46,6 @@ mod error;
 mod extent;
 pub mod filter;
 mod final_grid;
-mod kernels;
 mod motion;
 mod observation;
 mod params;
@@ -62,13 +61,14 @@ pub use background::accumulate_sequence;
 pub use border::uncertain_borders;
 pub use category::Category;
 pub use classify::{classify_cell, map_masses};
+/// Moved to [`cogrid_dst_core::rules::one_set::map_priority`] (a one-set rule kernel); kept here for existing callers.
+pub use cogrid_dst_core::rules::one_set::map_priority as map_priority_categorical_map;
 pub use error::BgmapError;
 pub use extent::{map_geometry, MapExtent};
 pub use filter::{
     discount_dynamic, DynamicDecay, FilterCombination, FilterMode, FilterParams, ForwardFilter,
 };
 pub use final_grid::MapFusion;
-pub use kernels::map_priority_categorical_map;
 pub(crate) use motion::{Departures, OccupiedSpan};
 pub use observation::Observation;
 pub use params::{BgmapParams, MapParams, PassableRule, UnclassifiedOccupancy};

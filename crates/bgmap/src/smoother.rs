@@ -39,9 +39,9 @@ use rayon::prelude::*;
 
 use crate::extent::Placement;
 use crate::filter::{step_row, step_with, RowScratch};
-use crate::kernels::map_priority_dense;
 use crate::step_tables::StepTables;
 use crate::{BgmapError, FilterCombination, FilterMode, FilterParams, Observation};
+use cogrid_dst_core::rules::one_set::map_priority_dense;
 
 /// Filters frames `0..frames` as [`FilterParams::mode`] says and hands each
 /// filtered grid (over `geometry`) to `emit(t, grid)`, in time order.

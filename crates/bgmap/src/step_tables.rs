@@ -23,8 +23,10 @@
 use cogrid_dst_core::{FocalSet, Mass};
 
 use crate::filter::Ager;
-use crate::kernels::{conjunctive_categorical, map_priority_categorical_map};
 use crate::FilterCombination;
+use cogrid_dst_core::rules::one_set::{
+    conjunctive as conjunctive_categorical, map_priority as map_priority_categorical_map,
+};
 
 /// How one observed set transforms the previous mass.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -57,7 +57,7 @@ pub use error::MassError;
 pub use focal::FocalSet;
 pub use map_frame::{MapMass, MapSet};
 pub use mass::{Mass, MASS_TOLERANCE};
-pub use pignistic::{pignistic, Pignistic};
+pub use pignistic::{pignistic, pignistic_unnormalised, Pignistic};
 pub use sparse::{SparseMass, SPARSE_INLINE};
 
 /// The README's example, compiled and run as a doc test.

@@ -57,18 +57,8 @@ impl Pignistic {
 /// assert_eq!(pignistic(&Mass::categorical(FocalSet::EMPTY)), Err(MassError::TotalConflict));
 /// ```
 pub fn pignistic(m: &Mass) -> Result<Pignistic, MassError> {
-    let v = m.as_array();
-    let mut p = [0.0f32; 4];
-    let mut rest = 0.0f32;
-    for (i, &x) in v.iter().enumerate().skip(1) {
-        rest += x;
-        let share = x / (i as u32).count_ones() as f32;
-        for (k, pk) in p.iter_mut().enumerate() {
-            if i & (1 << k) != 0 {
-                *pk += share;
-            }
-        }
-    }
+    let mut p = pignistic_unnormalised(m);
+    let rest: f32 = m.as_array().iter().skip(1).sum();
     if rest <= 0.0 {
         return Err(MassError::TotalConflict);
     }
@@ -76,4 +66,33 @@ pub fn pignistic(m: &Mass) -> Result<Pignistic, MassError> {
         *pk /= rest;
     }
     Ok(Pignistic { p })
+}
+
+/// Unnormalised pignistic masses `b(ω) = Σ_{A ∋ ω} m(A)/|A|` of F, I, S, D, in
+/// that order: [`pignistic`] before the division by 1 − m(∅), defined for
+/// every mass (all zero when m(∅) = 1). [`crate::decision::label`] compares
+/// them with m(∅).
+///
+/// # Examples
+///
+/// ```
+/// use cogrid_dst_core::{pignistic_unnormalised, FocalSet, Mass};
+/// let m = Mass::from_pairs([(FocalSet::EMPTY, 0.5), (FocalSet::P, 0.5)]).unwrap();
+/// assert_eq!(pignistic_unnormalised(&m), [0.25, 0.0, 0.0, 0.25]);
+/// ```
+pub fn pignistic_unnormalised(m: &Mass) -> [f32; 4] {
+    let v = m.as_array();
+    let mut b = [0.0f32; 4];
+    for (i, &mass) in v.iter().enumerate().skip(1) {
+        if mass == 0.0 {
+            continue;
+        }
+        let share = mass / (i as u32).count_ones() as f32;
+        for (k, bk) in b.iter_mut().enumerate() {
+            if i & (1 << k) != 0 {
+                *bk += share;
+            }
+        }
+    }
+    b
 }

@@ -83,7 +83,7 @@ proptest! {
                     prop_assert!((p.get(a) - pn.get(a)).abs() <= 1e-5);
                     prop_assert!(n.belief(a) <= p.get(a) + 1e-5 && p.get(a) <= n.plausibility(a) + 1e-5);
                 }
-                let best = decision::argmax_pignistic(&m).unwrap();
+                let best = decision::most_probable_atom(&m).unwrap();
                 prop_assert!(FocalSet::ATOMS.iter().all(|&a| p.get(a) <= p.get(best)));
             }
             (Err(_), Err(_)) => prop_assert_eq!(m.conflict(), 1.0),

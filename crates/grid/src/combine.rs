@@ -9,211 +9,107 @@
 //! written (`a`, or the fold's accumulator), which matters for asymmetric rules
 //! such as [`MapPriority`](dst::rules::MapPriority) (the map goes first).
 //!
-//! For Conjunctive, Disjunctive and MapPriority on categorical grids and
-//! Conjunctive on dense grids, passed by concrete type, whole rows go to
-//! dst-core's batch kernels; any other rule (or a `&dyn Rule`) is applied cell
-//! by cell through the [`Rule`] trait, with the same results.
+//! Whole rows go to the rule's batch methods ([`Rule::combine_slice`],
+//! [`Rule::combine_categorical_slice`] and their `_assign` forms): dst-core's
+//! fast kernels for the rules that have them, the per-cell loop otherwise. A
+//! `&dyn Rule` costs one virtual call per row, so it runs at the speed of the
+//! concrete type; the rule may borrow its parameters (no `'static` bound).
 
 use dst::rules::Rule;
 use dst::{FocalSet, Mass, MassError};
 use rayon::prelude::*;
 
-use crate::{kernels, GridError, GridGeometry, Overlap, Raster};
+use crate::{GridError, GridGeometry, Overlap, Raster};
 
 /// Overlaps with fewer cells than this are processed on the calling thread.
 pub const PARALLEL_MIN_CELLS: usize = 1 << 15;
 
 /// A cell type a [`Rule`] can fuse: [`FocalSet`] (categorical) or [`Mass`] (dense).
-pub trait Fusable: Copy + Send + Sync + 'static {
+///
+/// Each method forwards to the rule's own (batch) method for this cell type,
+/// so the rule's fast kernels run whether it is passed by concrete type or as
+/// a `&dyn Rule`.
+pub trait Fusable: Copy + Send + Sync {
     /// Total ignorance: Θ, or the vacuous mass.
     const VACUOUS: Self;
-    /// What a fusion precomputes once per call: for categorical cells, the
-    /// rule's 16 × 16 result table (so a `&dyn Rule` costs one table look-up
-    /// per cell, not one virtual call); nothing for dense cells.
-    type Plan: Sync;
-    /// Precomputes the plan of `rule`.
-    fn plan<R: Rule + ?Sized>(rule: &R) -> Self::Plan;
-    /// `rule(a, b)` on one cell, through the plan (same result as the rule
-    /// called directly).
-    fn fuse_planned<R: Rule + ?Sized>(
-        plan: &Self::Plan,
-        rule: &R,
-        a: &Self,
-        b: &Self,
-    ) -> Result<Self, MassError>;
-    /// `out[i] = rule(a[i], b[i])` over a row, through the plan.
-    fn fuse_row_into<R: Rule + ?Sized>(
-        plan: &Self::Plan,
+    /// `rule(a, b)` on one cell.
+    ///
+    /// # Errors
+    ///
+    /// The rule's error.
+    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError>;
+    /// `out[i] = rule(a[i], b[i])` over a row ([`Rule::combine_slice`] or
+    /// [`Rule::combine_categorical_slice`]).
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::LengthMismatch`] or the rule's first error.
+    fn fuse_slice<R: Rule + ?Sized>(
         rule: &R,
         a: &[Self],
         b: &[Self],
         out: &mut [Self],
-    ) -> Result<(), MassError> {
-        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
-            *o = Self::fuse_planned(plan, rule, x, y)?;
-        }
-        Ok(())
-    }
-    /// `acc[i] = rule(acc[i], b[i])` over a row, through the plan.
-    fn fuse_row_assign<R: Rule + ?Sized>(
-        plan: &Self::Plan,
+    ) -> Result<(), MassError>;
+    /// `acc[i] = rule(acc[i], b[i])` over a row ([`Rule::combine_assign`] or
+    /// [`Rule::combine_categorical_assign`]).
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::LengthMismatch`] or the rule's first error.
+    fn fuse_assign<R: Rule + ?Sized>(
         rule: &R,
         acc: &mut [Self],
         b: &[Self],
-    ) -> Result<(), MassError> {
-        for (x, y) in acc.iter_mut().zip(b) {
-            *x = Self::fuse_planned(plan, rule, x, y)?;
-        }
-        Ok(())
-    }
-}
-
-/// Marks a table entry whose pair the rule rejects.
-const REJECTED: u8 = 0xFF;
-
-/// Index of the pair `(x, y)` (low four bits of each) in a categorical plan.
-#[inline(always)]
-fn table_index(x: u8, y: u8) -> usize {
-    usize::from(x & 15) << 4 | usize::from(y & 15)
+    ) -> Result<(), MassError>;
 }
 
 impl Fusable for FocalSet {
     const VACUOUS: Self = FocalSet::THETA;
-    type Plan = [u8; 256];
-    fn plan<R: Rule + ?Sized>(rule: &R) -> [u8; 256] {
-        let mut t = [REJECTED; 256];
-        for a in FocalSet::subsets() {
-            for b in FocalSet::subsets() {
-                if let Ok(z) = rule.combine_categorical(a, b) {
-                    t[table_index(a.bits(), b.bits())] = z.bits();
-                }
-            }
-        }
-        t
+    #[inline(always)]
+    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError> {
+        rule.combine_categorical(*a, *b)
     }
     #[inline(always)]
-    fn fuse_planned<R: Rule + ?Sized>(
-        plan: &[u8; 256],
-        rule: &R,
-        a: &Self,
-        b: &Self,
-    ) -> Result<Self, MassError> {
-        let (x, y) = (a.bits(), b.bits());
-        let v = plan[table_index(x, y)];
-        if v == REJECTED || (x | y) > 15 {
-            // Let the rule say why (or handle bits outside Θ itself).
-            return rule.combine_categorical(*a, *b);
-        }
-        Ok(FocalSet::from_bits_retain(v))
-    }
-    fn fuse_row_into<R: Rule + ?Sized>(
-        plan: &[u8; 256],
+    fn fuse_slice<R: Rule + ?Sized>(
         rule: &R,
         a: &[Self],
         b: &[Self],
         out: &mut [Self],
     ) -> Result<(), MassError> {
-        // Branch-free look-ups; any rejected pair (or bits outside Θ) sends
-        // the row through the checked per-cell path.
-        let mut bad = 0u8;
-        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
-            let (x, y) = (x.bits(), y.bits());
-            let v = plan[table_index(x, y)];
-            bad |= v | ((x | y) & 0xF0);
-            *o = FocalSet::from_bits_retain(v);
-        }
-        if bad & 0xF0 == 0 {
-            return Ok(());
-        }
-        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
-            *o = Self::fuse_planned(plan, rule, x, y)?;
-        }
-        Ok(())
+        rule.combine_categorical_slice(a, b, out)
     }
-    fn fuse_row_assign<R: Rule + ?Sized>(
-        plan: &[u8; 256],
+    #[inline(always)]
+    fn fuse_assign<R: Rule + ?Sized>(
         rule: &R,
         acc: &mut [Self],
         b: &[Self],
     ) -> Result<(), MassError> {
-        let bad = acc.iter().zip(b).fold(0u8, |bad, (x, y)| {
-            let (x, y) = (x.bits(), y.bits());
-            bad | plan[table_index(x, y)] | ((x | y) & 0xF0)
-        });
-        if bad & 0xF0 != 0 {
-            for (x, y) in acc.iter_mut().zip(b) {
-                *x = Self::fuse_planned(plan, rule, x, y)?;
-            }
-            return Ok(());
-        }
-        for (x, y) in acc.iter_mut().zip(b) {
-            *x = FocalSet::from_bits_retain(plan[table_index(x.bits(), y.bits())]);
-        }
-        Ok(())
+        rule.combine_categorical_assign(acc, b)
     }
 }
 
 impl Fusable for Mass {
     const VACUOUS: Self = Mass::vacuous();
-    type Plan = ();
-    fn plan<R: Rule + ?Sized>(_: &R) {}
     #[inline(always)]
-    fn fuse_planned<R: Rule + ?Sized>(
-        _: &(),
-        rule: &R,
-        a: &Self,
-        b: &Self,
-    ) -> Result<Self, MassError> {
+    fn fuse<R: Rule + ?Sized>(rule: &R, a: &Self, b: &Self) -> Result<Self, MassError> {
         rule.combine(a, b)
     }
-}
-
-/// A rule ready to fuse rows of `T`: dst-core's row kernels where it has them
-/// for this (cell type, rule) pair, else the rule's precomputed plan.
-struct RowFusion<'r, T: Fusable, R: ?Sized> {
-    rule: &'r R,
-    plan: T::Plan,
-    assign_kernel: Option<kernels::AssignRow<T>>,
-    into_kernel: Option<kernels::IntoRow<T>>,
-}
-
-impl<'r, T: Fusable, R: Rule + ?Sized + 'static> RowFusion<'r, T, R> {
-    fn new(rule: &'r R) -> Self {
-        RowFusion {
-            rule,
-            plan: T::plan(rule),
-            assign_kernel: kernels::assign_row::<T, R>(),
-            into_kernel: kernels::into_row::<T, R>(),
-        }
-    }
-
-    /// `acc[i] = rule(acc[i], b[i])`; `buf` is scratch for an out-of-place kernel.
     #[inline(always)]
-    fn row_assign(&self, buf: &mut Vec<T>, acc: &mut [T], b: &[T]) -> Result<(), MassError> {
-        if let Some(k) = self.assign_kernel {
-            k(acc, b)
-        } else if let Some(k) = self.into_kernel {
-            buf.clear();
-            buf.extend_from_slice(acc);
-            k(buf, b, acc)
-        } else {
-            T::fuse_row_assign(&self.plan, self.rule, acc, b)
-        }
+    fn fuse_slice<R: Rule + ?Sized>(
+        rule: &R,
+        a: &[Self],
+        b: &[Self],
+        out: &mut [Self],
+    ) -> Result<(), MassError> {
+        rule.combine_slice(a, b, out)
     }
-
-    /// `out[i] = rule(a[i], b[i])`.
     #[inline(always)]
-    fn row_into(&self, a: &[T], b: &[T], out: &mut [T]) -> Result<(), MassError> {
-        match self.into_kernel {
-            Some(k) => k(a, b, out),
-            None => T::fuse_row_into(&self.plan, self.rule, a, b, out),
-        }
-    }
-
-    /// `rule(a, b)` on one cell.
-    #[inline(always)]
-    fn cell(&self, a: &T, b: &T) -> Result<T, MassError> {
-        T::fuse_planned(&self.plan, self.rule, a, b)
+    fn fuse_assign<R: Rule + ?Sized>(
+        rule: &R,
+        acc: &mut [Self],
+        b: &[Self],
+    ) -> Result<(), MassError> {
+        rule.combine_assign(acc, b)
     }
 }
 
@@ -350,21 +246,18 @@ where
 /// combine_in_place(&mut map, &obs, &MapPriority).unwrap();
 /// assert_eq!(map.cells(), &[FocalSet::P, FocalSet::D]); // O on P → D
 /// ```
-pub fn combine_in_place<T: Fusable, R: Rule + ?Sized + 'static>(
+pub fn combine_in_place<T: Fusable, R: Rule + ?Sized>(
     a: &mut Raster<T>,
     b: &Raster<T>,
     rule: &R,
 ) -> Result<(), GridError> {
-    let fusion = RowFusion::new(rule);
-    zip_overlap_rows(a, b, Vec::new, |buf, seg, brow| {
-        fusion.row_assign(buf, seg, brow)
-    })?;
+    zip_overlap_rows(a, b, || (), |_, seg, brow| T::fuse_assign(rule, seg, brow))?;
     Ok(())
 }
 
 /// `rule(a, b)` as a new grid of `a`'s geometry (cells of `a` outside `b` are
 /// copied). Same as cloning `a` and [`combine_in_place`].
-pub fn combine<T: Fusable, R: Rule + ?Sized + 'static>(
+pub fn combine<T: Fusable, R: Rule + ?Sized>(
     a: &Raster<T>,
     b: &Raster<T>,
     rule: &R,
@@ -377,7 +270,7 @@ pub fn combine<T: Fusable, R: Rule + ?Sized + 'static>(
 /// Writes `rule(a, b)` into `out`, which must have `a`'s size (its geometry is
 /// set to `a`'s); reuses `out`'s buffer, streaming `a` and `b` once. Cells of
 /// `a` outside `b` are copied.
-pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
+pub fn combine_into<T: Fusable, R: Rule + ?Sized>(
     out: &mut Raster<T>,
     a: &Raster<T>,
     b: &Raster<T>,
@@ -394,7 +287,6 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
     let (wa, wb) = (ov.in_a, ov.in_b);
     let (aw, bw) = (a.width(), b.width());
     let (acells, bcells) = (a.cells(), b.cells());
-    let fusion = RowFusion::new(rule);
     let row_job = |(r, orow): (usize, &mut [T])| -> Result<(), MassError> {
         let arow = &acells[r * aw..(r + 1) * aw];
         if ov.is_empty() || r < wa.row || r >= wa.row + wa.height {
@@ -406,7 +298,7 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
         let (c0, c1) = (wa.col, wa.col + wa.width);
         orow[..c0].copy_from_slice(&arow[..c0]);
         orow[c1..].copy_from_slice(&arow[c1..]);
-        fusion.row_into(&arow[c0..c1], brow, &mut orow[c0..c1])
+        T::fuse_slice(rule, &arow[c0..c1], brow, &mut orow[c0..c1])
     };
     if aw == 0 {
         return Ok(());
@@ -440,10 +332,9 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized + 'static>(
 pub fn fold<'a, T, R, I>(target: GridGeometry, grids: I, rule: &R) -> Result<Raster<T>, GridError>
 where
     T: Fusable + 'a,
-    R: Rule + ?Sized + 'static,
+    R: Rule + ?Sized,
     I: IntoIterator<Item = &'a Raster<T>>,
 {
-    let fusion = RowFusion::new(rule);
     let mut acc: Raster<T> = Raster::filled(target, T::VACUOUS);
     // "Covered yet" flag per target cell, beside the accumulator.
     let mut seen = vec![false; target.len()];
@@ -456,7 +347,7 @@ where
         let (wa, wb, gw) = (ov.in_a, ov.in_b, g.width());
         let gcells = g.cells();
         let span = wa.row * w..(wa.row + wa.height) * w;
-        let row_job = |buf: &mut Vec<T>, (i, (arow, srow)): (usize, (&mut [T], &mut [bool]))| {
+        let row_job = |(i, (arow, srow)): (usize, (&mut [T], &mut [bool]))| {
             let bs = (wb.row + i) * gw + wb.col;
             let brow = &gcells[bs..bs + wb.width];
             let cols = wa.col..wa.col + wa.width;
@@ -468,11 +359,11 @@ where
                 return Ok(());
             }
             if sseg.iter().all(|&s| s) {
-                return fusion.row_assign(buf, seg, brow);
+                return T::fuse_assign(rule, seg, brow);
             }
             for ((x, s), y) in seg.iter_mut().zip(sseg).zip(brow) {
                 if *s {
-                    *x = fusion.cell(x, y)?;
+                    *x = T::fuse(rule, x, y)?;
                 } else {
                     *x = *y;
                     *s = true;
@@ -483,19 +374,18 @@ where
         let acc_rows = &mut acc.cells_mut()[span.clone()];
         let seen_rows = &mut seen[span];
         if wa.len() < PARALLEL_MIN_CELLS {
-            let mut buf = Vec::new();
             acc_rows
                 .chunks_mut(w)
                 .zip(seen_rows.chunks_mut(w))
                 .enumerate()
-                .try_for_each(|r| row_job(&mut buf, r))?;
+                .try_for_each(row_job)?;
         } else {
             acc_rows
                 .par_chunks_mut(w)
                 .zip(seen_rows.par_chunks_mut(w))
                 .enumerate()
                 .with_min_len((PARALLEL_MIN_CELLS / 4 / wa.width).max(1))
-                .try_for_each_init(Vec::new, row_job)?;
+                .try_for_each(row_job)?;
         }
     }
     Ok(acc)

@@ -30,7 +30,6 @@ pub mod decision;
 mod error;
 mod geometry;
 pub mod io;
-mod kernels;
 mod lattice;
 mod raster;
 pub mod render;

@@ -85,7 +85,7 @@ fn fold_at<R: Rule + ?Sized>(gs: &[CategoricalGrid], rule: &R, x: f64, y: f64) -
     want.unwrap_or(FocalSet::THETA)
 }
 
-fn check_categorical<R: Rule + ?Sized + 'static>(
+fn check_categorical<R: Rule + ?Sized>(
     rule: &R,
     a: &CategoricalGrid,
     b: &CategoricalGrid,
@@ -103,7 +103,7 @@ fn check_categorical<R: Rule + ?Sized + 'static>(
 
 /// Checks the three fusion entry points against `textbook` (dst-core's
 /// double sums) applied cell by cell.
-fn check_dense<R: Rule + ?Sized + 'static>(
+fn check_dense<R: Rule + ?Sized>(
     rule: &R,
     textbook: fn(&Mass, &Mass) -> Mass,
     a: &MassGrid,
@@ -127,13 +127,13 @@ proptest! {
 
     #[test]
     fn categorical_fusion_is_per_cell(a in cat_grid(), b in cat_grid()) {
-        // Concrete types take dst-core's row kernels; `dyn Rule` the per-cell path.
+        // Concrete or `dyn`, the rule's batch methods run (byte kernels where overridden).
         check_categorical(&Conjunctive, &a, &b)?;
         check_categorical(&MapPriority, &a, &b)?;
         check_categorical(&Disjunctive, &a, &b)?;
         check_categorical(&Conjunctive as &dyn Rule, &a, &b)?;
         check_categorical(&MapPriority as &dyn Rule, &a, &b)?;
-        // Rules without batch kernels go through the 16 × 16 table.
+        // Rules without batch kernels run the default per-cell loop.
         check_categorical(&Yager, &a, &b)?;
         check_categorical(&DuboisPrade as &dyn Rule, &a, &b)?;
     }
@@ -148,7 +148,7 @@ proptest! {
     #[test]
     fn fold_is_left_fold_of_covering_grids(gs in proptest::collection::vec(cat_grid(), 1..4)) {
         let target = lat().map_size(gs.iter().map(|g| g.geometry())).unwrap().unwrap();
-        // Kernel paths (concrete rules) agree with the per-cell path (dyn).
+        // Concrete and `dyn` rules give the same fold.
         prop_assert_eq!(fold(target, &gs, &Conjunctive).unwrap(), fold(target, &gs, &Conjunctive as &dyn Rule).unwrap());
         prop_assert_eq!(fold(target, &gs, &MapPriority).unwrap(), fold(target, &gs, &MapPriority as &dyn Rule).unwrap());
         let dense: Vec<MassGrid> = gs.iter().map(cogrid_grid::convert::to_dense).collect();
@@ -270,4 +270,53 @@ fn large_fold_takes_the_parallel_path_and_agrees() {
             assert_eq!(got[(col, row)], fold_at(&gs, &MapPriority, x, y));
         }
     }
+}
+
+/// A rule that borrows its parameters (a table of where each pair of sets
+/// goes): grid fusion takes it without a `'static` bound, by value or `dyn`.
+struct Borrowed<'t> {
+    to: &'t [[FocalSet; 16]; 16],
+}
+
+impl Rule for Borrowed<'_> {
+    fn combine(&self, a: &Mass, b: &Mass) -> Result<Mass, MassError> {
+        Ok(cogrid_dst_core::rules::reference::double_sum(
+            a,
+            b,
+            |x, y| self.to[x.index()][y.index()],
+        ))
+    }
+    fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError> {
+        Ok(self.to[a.index()][b.index()])
+    }
+}
+
+#[test]
+fn a_rule_borrowing_its_parameters_fuses_grids() {
+    // The union, except that anything with D gives D: not a rule of dst-core.
+    let mut to = [[FocalSet::EMPTY; 16]; 16];
+    for a in FocalSet::subsets() {
+        for b in FocalSet::subsets() {
+            to[a.index()][b.index()] = if (a | b).contains(FocalSet::D) {
+                FocalSet::D
+            } else {
+                a | b
+            };
+        }
+    }
+    let rule = Borrowed { to: &to };
+    let a = CategoricalGrid::filled(lat().geometry(0, 0, 3, 1), FocalSet::F);
+    let mut b = CategoricalGrid::filled(lat().geometry(1, 0, 2, 1), FocalSet::I);
+    b[(1, 0)] = FocalSet::D;
+    let want = [FocalSet::F, FocalSet::F | FocalSet::I, FocalSet::D];
+    assert_eq!(combine(&a, &b, &rule).unwrap().cells(), &want);
+    assert_eq!(combine(&a, &b, &rule as &dyn Rule).unwrap().cells(), &want);
+    let dense = cogrid_grid::convert::to_dense(&a);
+    let fused = combine(&dense, &cogrid_grid::convert::to_dense(&b), &rule).unwrap();
+    assert_eq!(
+        cogrid_grid::convert::to_categorical(&fused)
+            .unwrap()
+            .cells(),
+        &want
+    );
 }

@@ -1,8 +1,9 @@
 //! Decisions, class counts and conversions between grid kinds.
 
+use cogrid_dst_core::pignistic_unnormalised as pignistic_atoms;
 use cogrid_dst_core::{FocalSet, MapSet, Mass};
 use cogrid_grid::convert::{coarsen_to_map, refine_map, to_categorical, to_dense};
-use cogrid_grid::decision::{decide, decisions, pignistic_atoms, ClassCounts};
+use cogrid_grid::decision::{decisions, label as decide, ClassCounts};
 use cogrid_grid::{CategoricalGrid, GridError, GridGeometry, MapGrid, Raster};
 use proptest::prelude::*;
 

@@ -80,17 +80,18 @@ pub fn map_priority_slice(
     Ok(())
 }
 
-/// `out[i] = rule.combine_categorical(a[i], b[i])` for any rule; stops at the
-/// first error (e.g. [`MassError::TotalConflict`] for Dempster on disjoint sets).
+/// `out[i] = rule.combine_categorical(a[i], b[i])` for any rule: the rule's
+/// [`Rule::combine_categorical_slice`] (its byte kernel where it has one).
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if lengths differ; the rule's first error
+/// otherwise (e.g. [`MassError::TotalConflict`] for Dempster on disjoint sets).
 pub fn combine_slice<R: Rule + ?Sized>(
     rule: &R,
     a: &[FocalSet],
     b: &[FocalSet],
     out: &mut [FocalSet],
 ) -> Result<(), MassError> {
-    check_lengths(a.len(), b.len(), out.len())?;
-    for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
-        *o = rule.combine_categorical(x, y)?;
-    }
-    Ok(())
+    rule.combine_categorical_slice(a, b, out)
 }

@@ -27,6 +27,27 @@ impl Rule for Conjunctive {
     fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError> {
         Ok(a & b)
     }
+    fn combine_slice(&self, a: &[Mass], b: &[Mass], out: &mut [Mass]) -> Result<(), MassError> {
+        conjunctive_slice(a, b, out)
+    }
+    fn combine_assign(&self, acc: &mut [Mass], b: &[Mass]) -> Result<(), MassError> {
+        conjunctive_assign(acc, b)
+    }
+    fn combine_categorical_slice(
+        &self,
+        a: &[FocalSet],
+        b: &[FocalSet],
+        out: &mut [FocalSet],
+    ) -> Result<(), MassError> {
+        super::categorical::conjunctive_slice(a, b, out)
+    }
+    fn combine_categorical_assign(
+        &self,
+        acc: &mut [FocalSet],
+        b: &[FocalSet],
+    ) -> Result<(), MassError> {
+        super::categorical::conjunctive_assign(acc, b)
+    }
 }
 
 /// Fast conjunctive combination of two dense masses (the hot path of grid fusion).

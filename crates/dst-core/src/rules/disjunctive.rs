@@ -24,6 +24,14 @@ impl Rule for Disjunctive {
     fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError> {
         Ok(a | b)
     }
+    fn combine_categorical_slice(
+        &self,
+        a: &[FocalSet],
+        b: &[FocalSet],
+        out: &mut [FocalSet],
+    ) -> Result<(), MassError> {
+        super::categorical::disjunctive_slice(a, b, out)
+    }
     fn neutral(&self) -> Mass {
         Mass::categorical(FocalSet::EMPTY)
     }

@@ -31,6 +31,14 @@ impl Rule for MapPriority {
     fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError> {
         Ok(map_priority_target(a, b))
     }
+    fn combine_categorical_slice(
+        &self,
+        map: &[FocalSet],
+        obs: &[FocalSet],
+        out: &mut [FocalSet],
+    ) -> Result<(), MassError> {
+        super::categorical::map_priority_slice(map, obs, out)
+    }
 }
 
 /// Map-priority combination (see [`MapPriority`]), fast: the conjunctive part

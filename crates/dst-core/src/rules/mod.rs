@@ -8,12 +8,19 @@
 //! | Yager           | [`Yager`]       | [`yager`]            | Θ                                          |
 //! | Dubois–Prade    | [`DuboisPrade`] | [`dubois_prade`]     | B ∪ C, pair by pair                        |
 //! | map priority    | [`MapPriority`] | [`map_priority`]     | B, the first (map) argument's set          |
+//! | hit priority    | [`HitPriority`] | (double sum)         | an occupied set beating F; other conflict ∅ |
 //!
 //! The fast functions compute in the commonality (conjunctive) or implicability
 //! (disjunctive) domain with the butterfly kernels of [`crate::mobius`]; they
 //! agree with the textbook double sums of [`reference`](mod@reference) within
 //! [`COMBINATION_TOLERANCE`]. Binary (categorical) masses have exact byte
-//! kernels in [`categorical`].
+//! kernels in [`categorical`]; [`one_set`] has kernels for a dense mass combined
+//! with a categorical first argument (a map cell, a binary observation).
+//!
+//! Every rule has batch methods ([`Rule::combine_slice`],
+//! [`Rule::combine_categorical_slice`], ...) whose defaults are the per-cell
+//! loop and which the rules with a fast kernel override; grids call them once
+//! per row, so a `&dyn Rule` runs the fast kernels too.
 //!
 //! ```
 //! use cogrid_dst_core::{rules::{self, Conjunctive, Rule}, FocalSet, Mass};
@@ -29,7 +36,9 @@ mod dempster;
 mod disjunctive;
 mod dubois_prade;
 mod fold;
+mod hit_priority;
 mod map_priority;
+pub mod one_set;
 pub mod reference;
 mod yager;
 
@@ -43,6 +52,7 @@ pub use dempster::{dempster, Dempster, DEMPSTER_EXACT_BELOW};
 pub use disjunctive::{disjunctive, Disjunctive};
 pub use dubois_prade::{dubois_prade, DuboisPrade};
 pub use fold::{fold, fold_from};
+pub use hit_priority::HitPriority;
 pub use map_priority::{map_priority, MapPriority};
 pub use yager::{yager, Yager};
 
@@ -75,6 +85,106 @@ pub trait Rule: Send + Sync {
     /// conflict to Θ), for Dempster up to normalisation.
     fn neutral(&self) -> Mass {
         Mass::vacuous()
+    }
+
+    /// Batch combination of dense masses: `out[i] = combine(a[i], b[i])`.
+    ///
+    /// The default is the per-cell loop over [`Rule::combine`]; rules with a
+    /// faster kernel override it ([`Conjunctive`]: one AVX2/SSE2 dispatch for
+    /// the whole slice). A default body is compiled once per implementing
+    /// type, so even through a `&dyn Rule` only this call is virtual, not the
+    /// per-cell ones. Grids call it once per row.
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::LengthMismatch`] if the lengths differ; otherwise the first
+    /// error of the rule (then `out` may be partly written).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use cogrid_dst_core::{rules::{Conjunctive, Rule}, FocalSet, Mass};
+    /// let rule: &dyn Rule = &Conjunctive;
+    /// let mut out = [Mass::vacuous(); 2];
+    /// rule.combine_slice(&[Mass::categorical(FocalSet::O); 2], &[Mass::categorical(FocalSet::P); 2], &mut out).unwrap();
+    /// assert_eq!(out, [Mass::categorical(FocalSet::D); 2]);
+    /// ```
+    fn combine_slice(&self, a: &[Mass], b: &[Mass], out: &mut [Mass]) -> Result<(), MassError> {
+        check_lengths(a.len(), b.len(), out.len())?;
+        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+            *o = self.combine(x, y)?;
+        }
+        Ok(())
+    }
+
+    /// In-place batch combination of dense masses: `acc[i] = combine(acc[i], b[i])`.
+    ///
+    /// Default: the per-cell loop; [`Conjunctive`] overrides it.
+    ///
+    /// # Errors
+    ///
+    /// As [`Rule::combine_slice`] (then `acc` may be partly updated).
+    fn combine_assign(&self, acc: &mut [Mass], b: &[Mass]) -> Result<(), MassError> {
+        check_lengths(acc.len(), b.len(), acc.len())?;
+        for (x, y) in acc.iter_mut().zip(b) {
+            *x = self.combine(x, y)?;
+        }
+        Ok(())
+    }
+
+    /// Batch combination of categorical masses, one [`FocalSet`] per cell:
+    /// `out[i] = combine_categorical(a[i], b[i])`.
+    ///
+    /// Default: the per-cell loop (statically dispatched inside, see
+    /// [`Rule::combine_slice`]); [`Conjunctive`], [`Disjunctive`] and
+    /// [`MapPriority`] override it with the byte kernels of [`categorical`].
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::LengthMismatch`] if the lengths differ; otherwise the first
+    /// error of the rule, e.g. [`MassError::TotalConflict`] for [`Dempster`]
+    /// on disjoint sets (then `out` may be partly written).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use cogrid_dst_core::{rules::{MapPriority, Rule}, FocalSet};
+    /// let rule: &dyn Rule = &MapPriority;
+    /// let mut out = [FocalSet::EMPTY; 2];
+    /// rule.combine_categorical_slice(&[FocalSet::P, FocalSet::I], &[FocalSet::O, FocalSet::F], &mut out).unwrap();
+    /// assert_eq!(out, [FocalSet::D, FocalSet::I]);
+    /// ```
+    fn combine_categorical_slice(
+        &self,
+        a: &[FocalSet],
+        b: &[FocalSet],
+        out: &mut [FocalSet],
+    ) -> Result<(), MassError> {
+        check_lengths(a.len(), b.len(), out.len())?;
+        for ((o, &x), &y) in out.iter_mut().zip(a).zip(b) {
+            *o = self.combine_categorical(x, y)?;
+        }
+        Ok(())
+    }
+
+    /// In-place batch combination of categorical masses:
+    /// `acc[i] = combine_categorical(acc[i], b[i])`.
+    ///
+    /// Default: the per-cell loop; the rules with byte kernels override it.
+    ///
+    /// # Errors
+    ///
+    /// As [`Rule::combine_categorical_slice`] (then `acc` may be partly updated).
+    fn combine_categorical_assign(
+        &self,
+        acc: &mut [FocalSet],
+        b: &[FocalSet],
+    ) -> Result<(), MassError> {
+        check_lengths(acc.len(), b.len(), acc.len())?;
+        for (x, &y) in acc.iter_mut().zip(b) {
+            *x = self.combine_categorical(*x, y)?;
+        }
+        Ok(())
     }
 }
 

@@ -6,7 +6,7 @@
 //! grey background, with one swatch per set and a footer giving the cell size.
 //! Colours: [`colours`] (Θ white, F green, I red, S orange, D blue, P cyan,
 //! ∅ black, and a documented colour for every other set). Dense grids are
-//! drawn by their [`decide`](crate::decision::decide) label; map grids by
+//! drawn by their [`label`](crate::decision::label) label; map grids by
 //! their refinement (P as {F,D}, cyan).
 //!
 //! [`render_raster`] draws any raster through a colour function, for callers'

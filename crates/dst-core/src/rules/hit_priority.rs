@@ -10,14 +10,15 @@
 //! height was clear. So each conflicting product m₁(F)·m₂(B) with B ⊆ O goes
 //! to B. Every other conflict (I against M, say) stays on ∅.
 
-use cogrid_dst_core::rules::{reference, Rule};
-use cogrid_dst_core::{FocalSet, Mass, MassError};
+use super::{reference, Rule};
+use crate::{FocalSet, Mass, MassError};
 
 /// Conjunctive fusion where occupied evidence wins over free evidence.
 ///
+/// # Examples
+///
 /// ```
-/// use cogrid::HitPriority;
-/// use cogrid::dst::{rules::Rule, FocalSet};
+/// use cogrid_dst_core::{rules::{HitPriority, Rule}, FocalSet};
 /// assert_eq!(HitPriority.combine_categorical(FocalSet::F, FocalSet::M), Ok(FocalSet::M));
 /// assert_eq!(HitPriority.combine_categorical(FocalSet::O, FocalSet::P), Ok(FocalSet::D));
 /// assert_eq!(HitPriority.combine_categorical(FocalSet::I, FocalSet::M), Ok(FocalSet::EMPTY));
@@ -53,7 +54,7 @@ impl Rule for HitPriority {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cogrid_dst_core::rules::Conjunctive;
+    use crate::rules::Conjunctive;
 
     #[test]
     fn agrees_with_conjunctive_off_the_free_occupied_conflicts() {

@@ -1,6 +1,6 @@
-//! Per-cell kernels for rules whose first argument is categorical: a map
-//! cell holding one set B (final grids), or a binary observation holding one
-//! set C (the filter). One pass of static folds, no scatter.
+//! One-set kernels: rules whose first argument is categorical (all its mass
+//! on one set B) — a background-map cell (final grids), or a binary
+//! observation (the temporal filter). One pass of static folds, no scatter.
 //!
 //! With B fixed, B ∩ C = A holds exactly for C = A ∪ X, X ⊆ Θ ∖ B. So
 //! folding away, one by one, each atom j ∉ B (m(C) joins m(C ∖ {j})) leaves
@@ -9,18 +9,19 @@
 //! disjoint from B) to B. B is dispatched to a compile-time constant, so each
 //! case is straight-line code; spatially coherent maps predict the dispatch.
 
-use cogrid_dst_core::{FocalSet, Mass};
+use crate::{FocalSet, Mass};
 
 /// The map-priority rule with a categorical first (map) mass m_map(B) = 1:
 /// each m_obs(C) goes to B ∩ C, or to B when that is empty. Equals
 /// `MapPriority.combine(&Mass::categorical(map), obs)` up to float rounding.
 ///
+/// # Examples
+///
 /// ```
-/// use cogrid_bgmap::map_priority_categorical_map;
-/// use cogrid_dst_core::rules::{MapPriority, Rule};
+/// use cogrid_dst_core::rules::{one_set, MapPriority, Rule};
 /// use cogrid_dst_core::{FocalSet, Mass};
 /// let obs = Mass::from_pairs([(FocalSet::O, 0.6), (FocalSet::F, 0.3), (FocalSet::THETA, 0.1)]).unwrap();
-/// let fin = map_priority_categorical_map(FocalSet::P, &obs);
+/// let fin = one_set::map_priority(FocalSet::P, &obs);
 /// assert!((fin.get(FocalSet::D) - 0.6).abs() < 1e-6);
 /// assert!((fin.get(FocalSet::F) - 0.3).abs() < 1e-6);
 /// assert!((fin.get(FocalSet::P) - 0.1).abs() < 1e-6);
@@ -28,15 +29,24 @@ use cogrid_dst_core::{FocalSet, Mass};
 /// assert!(fin.as_array().iter().zip(rule.as_array()).all(|(a, b)| (a - b).abs() < 1e-6));
 /// ```
 #[inline]
-pub fn map_priority_categorical_map(map: FocalSet, obs: &Mass) -> Mass {
+pub fn map_priority(map: FocalSet, obs: &Mass) -> Mass {
     Mass::from_array_unchecked(dispatch::<true>(map, obs.as_array()))
 }
 
 /// The unnormalised conjunctive rule with a categorical mass on `a`:
 /// m(C) goes to A ∩ C (conflict stays on ∅). Equals
 /// `Conjunctive.combine(&Mass::categorical(a), m)` up to float rounding.
+///
+/// # Examples
+///
+/// ```
+/// use cogrid_dst_core::{rules::one_set, FocalSet, Mass};
+/// let m = Mass::from_pairs([(FocalSet::O, 0.5), (FocalSet::F, 0.5)]).unwrap();
+/// let c = one_set::conjunctive(FocalSet::P, &m);
+/// assert_eq!((c.get(FocalSet::D), c.get(FocalSet::F)), (0.5, 0.5));
+/// ```
 #[inline]
-pub(crate) fn conjunctive_categorical(a: FocalSet, m: &Mass) -> Mass {
+pub fn conjunctive(a: FocalSet, m: &Mass) -> Mass {
     Mass::from_array_unchecked(dispatch::<false>(a, m.as_array()))
 }
 
@@ -47,7 +57,7 @@ pub(crate) fn conjunctive_categorical(a: FocalSet, m: &Mass) -> Mass {
 /// a(B) times the one-set kernel of B; otherwise dst-core's rule. Equal to
 /// `MapPriority.combine(a, b)` up to float rounding.
 #[inline]
-pub(crate) fn map_priority_dense(a: &Mass, b: &Mass) -> Mass {
+pub fn map_priority_dense(a: &Mass, b: &Mass) -> Mass {
     let v = a.as_array();
     let nonzero = v.iter().filter(|&&x| x != 0.0).count();
     if nonzero == 1 {
@@ -60,7 +70,7 @@ pub(crate) fn map_priority_dense(a: &Mass, b: &Mass) -> Mass {
         }
         return Mass::from_array_unchecked(o);
     }
-    cogrid_dst_core::rules::map_priority(a, b)
+    super::map_priority(a, b)
 }
 
 #[inline(always)]
@@ -112,7 +122,7 @@ fn fold<const B: usize, const PRIORITY: bool>(v: &[f32; 16]) -> [f32; 16] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
+    use crate::rules::{Conjunctive, MapPriority, Rule};
     use proptest::prelude::*;
 
     fn close(a: &Mass, b: &Mass) -> bool {
@@ -128,17 +138,23 @@ mod tests {
             for c in FocalSet::subsets() {
                 let m = Mass::categorical(c);
                 let want = MapPriority.combine_categorical(b, c).unwrap();
-                assert_eq!(
-                    map_priority_categorical_map(b, &m).as_categorical(),
-                    Some(want)
-                );
-                assert_eq!(conjunctive_categorical(b, &m).as_categorical(), Some(b & c));
+                assert_eq!(map_priority(b, &m).as_categorical(), Some(want));
+                assert_eq!(conjunctive(b, &m).as_categorical(), Some(b & c));
             }
         }
     }
 
+    /// Up to five random focal sets plus a little mass on Θ.
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        crate::test_support::sparse_mass(6)
+        proptest::collection::vec((0usize..16, 0.0f32..1.0), 1..6).prop_map(|pairs| {
+            let s: f32 = pairs.iter().map(|p| p.1).sum::<f32>() + 1e-3;
+            let mut a = [0.0f32; 16];
+            for (i, w) in pairs {
+                a[i] += w / s;
+            }
+            a[15] += 1e-3 / s;
+            Mass::from_array_unchecked(a)
+        })
     }
 
     proptest! {
@@ -147,8 +163,8 @@ mod tests {
         fn kernels_equal_the_dst_core_rules(b in 0u8..16, m in arb_mass()) {
             let b = FocalSet::from_bits_retain(b);
             let cat = Mass::categorical(b);
-            prop_assert!(close(&map_priority_categorical_map(b, &m), &MapPriority.combine(&cat, &m).unwrap()));
-            prop_assert!(close(&conjunctive_categorical(b, &m), &Conjunctive.combine(&cat, &m).unwrap()));
+            prop_assert!(close(&map_priority(b, &m), &MapPriority.combine(&cat, &m).unwrap()));
+            prop_assert!(close(&conjunctive(b, &m), &Conjunctive.combine(&cat, &m).unwrap()));
         }
 
         #[test]
