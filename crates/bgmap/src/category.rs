@@ -154,21 +154,9 @@ mod tests {
         }
     }
 
+    /// Many zero entries and exact ones, so the category boundaries get exercised.
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        proptest::collection::vec(0.0f32..1.0, 16).prop_map(|w| {
-            // Sparse-ish: zero out small weights so boundaries get exercised.
-            let w: Vec<f32> = w.iter().map(|&x| if x < 0.5 { 0.0 } else { x }).collect();
-            let s: f32 = w.iter().sum();
-            let mut a = [0.0f32; 16];
-            if s == 0.0 {
-                a[15] = 1.0;
-            } else {
-                for (o, x) in a.iter_mut().zip(&w) {
-                    *o = x / s;
-                }
-            }
-            Mass::from_array_unchecked(a)
-        })
+        cogrid_dst_core::strategies::mass()
     }
 
     proptest! {

@@ -451,14 +451,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        proptest::collection::vec(0.0f32..1.0, 16).prop_map(|w| {
-            let s: f32 = w.iter().sum();
-            let mut a = [0.0f32; 16];
-            for (o, x) in a.iter_mut().zip(&w) {
-                *o = x / s;
-            }
-            Mass::from_array_unchecked(a)
-        })
+        cogrid_dst_core::strategies::mass()
     }
 
     proptest! {

@@ -53,8 +53,6 @@ pub mod runs;
 pub mod smoother;
 mod step_tables;
 mod swept;
-#[cfg(test)]
-mod test_support;
 
 pub use accumulator::RunAccumulator;
 pub use background::accumulate_sequence;

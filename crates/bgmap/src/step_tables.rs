@@ -136,7 +136,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        crate::test_support::sparse_mass(8)
+        cogrid_dst_core::strategies::sparse_mass(7)
     }
 
     fn params(a: f32, ad: f32, to_free: bool, conj: bool) -> FilterParams {

@@ -65,16 +65,9 @@ fn arb_window_geom() -> impl Strategy<Value = GridGeometry> {
     })
 }
 
+/// Up to four random focal sets plus a little mass on Θ.
 fn arb_mass() -> impl Strategy<Value = Mass> {
-    proptest::collection::vec((0u8..16, 0.0f32..1.0), 1..5).prop_map(|pairs| {
-        let s: f32 = pairs.iter().map(|p| p.1).sum::<f32>() + 1e-3;
-        let mut a = [0.0f32; 16];
-        for (set, w) in &pairs {
-            a[*set as usize] += w / s;
-        }
-        a[15] += 1e-3 / s;
-        Mass::from_array_unchecked(a)
-    })
+    cogrid_dst_core::strategies::sparse_mass(4)
 }
 
 fn close(a: &Mass, b: &Mass) -> bool {

@@ -13,7 +13,9 @@
 //!   binary masses ([`rules::categorical`]);
 //! - [`transforms`] and [`mobius`] give belief, plausibility, commonality and
 //!   implicability; [`pignistic()`], [`discount()`], [`condition()`] and
-//!   [`decision`] the rest.
+//!   [`decision`] the rest;
+//! - with the feature `proptest`, `strategies` gives proptest strategies and
+//!   `Arbitrary` impls for these types (and the tolerance of each law).
 //!
 //! Occupancy seen on passable space is a dynamic object, O ∩ P = D:
 //!
@@ -49,6 +51,8 @@ pub mod mobius;
 mod pignistic;
 pub mod rules;
 mod sparse;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 pub mod transforms;
 
 pub use conditioning::{condition, condition_unnormalised};

@@ -22,18 +22,9 @@ fn cat_grid() -> impl Strategy<Value = CategoricalGrid> {
     })
 }
 
+/// Up to three random focal sets plus a little mass on Θ.
 fn mass() -> impl Strategy<Value = Mass> {
-    proptest::collection::vec((0u8..16, 0.0f32..1.0), 1..4).prop_map(|pairs| {
-        let total: f32 = pairs.iter().map(|p| p.1).sum::<f32>() + 0.1;
-        let mut m = [0f32; 16];
-        for (s, v) in &pairs {
-            m[*s as usize] += v / total;
-        }
-        m[15] += 0.1 / total;
-        let sum: f32 = m.iter().sum();
-        m.iter_mut().for_each(|v| *v /= sum);
-        Mass::from_array(m).unwrap()
-    })
+    cogrid_dst_core::strategies::sparse_mass(3)
 }
 
 fn dense_grid() -> impl Strategy<Value = MassGrid> {

@@ -146,15 +146,7 @@ mod tests {
 
     /// Up to five random focal sets plus a little mass on Θ.
     fn arb_mass() -> impl Strategy<Value = Mass> {
-        proptest::collection::vec((0usize..16, 0.0f32..1.0), 1..6).prop_map(|pairs| {
-            let s: f32 = pairs.iter().map(|p| p.1).sum::<f32>() + 1e-3;
-            let mut a = [0.0f32; 16];
-            for (i, w) in pairs {
-                a[i] += w / s;
-            }
-            a[15] += 1e-3 / s;
-            Mass::from_array_unchecked(a)
-        })
+        crate::strategies::sparse_mass(5)
     }
 
     proptest! {

@@ -1,7 +1,8 @@
-//! Shared proptest strategies and textbook (f64) definitions for the tests.
-#![allow(dead_code)]
+//! Shared proptest strategies (the crate's `strategies` kit) and textbook (f64)
+//! definitions for the tests.
+#![allow(dead_code, unused_imports)]
 
-use cogrid_dst_core::{FocalSet, MapMass, MapSet, Mass};
+use cogrid_dst_core::Mass;
 use proptest::prelude::*;
 
 /// Proptest cases per property: moderate, the machine is shared.
@@ -17,69 +18,11 @@ pub fn config() -> ProptestConfig {
     }
 }
 
-fn normalise16(mut w: [f64; 16], allow_empty: bool) -> Mass {
-    if !allow_empty {
-        w[0] = 0.0;
-    }
-    let s: f64 = w.iter().sum();
-    if s <= 0.0 {
-        return Mass::vacuous();
-    }
-    let mut m = [0.0f32; 16];
-    for (o, x) in m.iter_mut().zip(w) {
-        *o = (x / s) as f32;
-    }
-    Mass::from_array(m).expect("normalised weights are a valid mass")
-}
-
-fn weight() -> impl Strategy<Value = f64> {
-    prop_oneof![3 => Just(0.0), 2 => 0.0f64..1.0, 1 => Just(1.0)]
-}
-
-/// A valid mass on Θ, possibly with m(∅) > 0, with some zero entries.
-pub fn mass() -> impl Strategy<Value = Mass> {
-    proptest::array::uniform16(weight()).prop_map(|w| normalise16(w, true))
-}
-
-/// A valid mass with m(∅) = 0.
-pub fn normal_mass() -> impl Strategy<Value = Mass> {
-    proptest::array::uniform16(weight()).prop_map(|w| normalise16(w, false))
-}
+pub use cogrid_dst_core::strategies::{focal_set as focal, map_mass, map_set, mass, normal_mass};
 
 /// A mass with at most 3 focal sets and m(∅) = 0 (often highly conflicting with another).
 pub fn sparse_normal_mass() -> impl Strategy<Value = Mass> {
-    proptest::collection::vec((1u8..16, 0.01f64..1.0), 1..=3).prop_map(|pairs| {
-        let mut w = [0.0f64; 16];
-        for (s, v) in pairs {
-            w[s as usize] += v;
-        }
-        normalise16(w, false)
-    })
-}
-
-/// Any focal set of Θ.
-pub fn focal() -> impl Strategy<Value = FocalSet> {
-    (0u8..16).prop_map(|b| FocalSet::from_bits(b).unwrap())
-}
-
-/// A valid map-frame mass.
-pub fn map_mass() -> impl Strategy<Value = MapMass> {
-    proptest::array::uniform8(weight()).prop_map(|w| {
-        let s: f64 = w.iter().sum();
-        if s <= 0.0 {
-            return MapMass::vacuous();
-        }
-        let mut m = [0.0f32; 8];
-        for (o, x) in m.iter_mut().zip(w) {
-            *o = (x / s) as f32;
-        }
-        MapMass::from_array(m).unwrap()
-    })
-}
-
-/// Any map set.
-pub fn map_set() -> impl Strategy<Value = MapSet> {
-    (0u8..8).prop_map(|b| MapSet::from_bits(b).unwrap())
+    cogrid_dst_core::strategies::sparse_normal_mass(3)
 }
 
 /// Textbook double sum in f64 over all 16 × 16 pairs: m(A) = Σ_{t(B,C)=A} a(B)b(C).
