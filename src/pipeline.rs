@@ -357,27 +357,10 @@ fn filter_window(
         return Ok(*map);
     };
     let m = map.extent();
-    let mut e = roi.polygon().iter().fold(
-        Extent {
-            min_x: f64::INFINITY,
-            min_y: f64::INFINITY,
-            max_x: f64::NEG_INFINITY,
-            max_y: f64::NEG_INFINITY,
-        },
-        |e, q| Extent {
-            min_x: e.min_x.min(q[0]),
-            min_y: e.min_y.min(q[1]),
-            max_x: e.max_x.max(q[0]),
-            max_y: e.max_y.max(q[1]),
-        },
-    );
-    e.min_x = e.min_x.max(m.min_x);
-    e.min_y = e.min_y.max(m.min_y);
-    e.max_x = e.max_x.min(m.max_x);
-    e.max_y = e.max_y.min(m.max_y);
-    if e.min_x >= e.max_x || e.min_y >= e.max_y {
+    let roi_box = Extent::from_points(roi.polygon().iter().copied());
+    let Some(e) = roi_box.and_then(|e| e.intersection(&m)) else {
         return Ok(*map);
-    }
+    };
     Ok(Lattice::new(cfg.resolution)?.covering(&e)?)
 }
 

@@ -4,6 +4,7 @@
 //! any [`Rule`]; [`fold`] fuses many onto a target geometry; [`zip_overlap`]
 //! and [`try_zip_overlap`] run any per-cell function over an overlap (for
 //! accumulators of another cell type). Work is split over rows with rayon
+//! (feature `parallel`, on by default)
 //! when the overlap has at least [`PARALLEL_MIN_CELLS`] cells, and runs
 //! sequentially below that. The rule's first argument is always the grid being
 //! written (`a`, or the fold's accumulator), which matters for asymmetric rules
@@ -17,6 +18,7 @@
 
 use dst::rules::Rule;
 use dst::{FocalSet, Mass, MassError};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
 use crate::{GridError, GridGeometry, Overlap, Raster};
@@ -132,17 +134,20 @@ where
     I: Fn() -> S + Sync + Send,
     J: Fn(&mut S, (usize, &mut [T])) -> Result<(), E> + Sync + Send,
 {
-    if work < PARALLEL_MIN_CELLS {
-        let mut state = init();
-        rows.chunks_mut(width)
-            .enumerate()
-            .try_for_each(|r| job(&mut state, r))
-    } else {
-        rows.par_chunks_mut(width)
+    #[cfg(feature = "parallel")]
+    if work >= PARALLEL_MIN_CELLS {
+        return rows
+            .par_chunks_mut(width)
             .enumerate()
             .with_min_len((PARALLEL_MIN_CELLS / 4 / row_work).max(1))
-            .try_for_each_init(init, job)
+            .try_for_each_init(init, job);
     }
+    #[cfg(not(feature = "parallel"))]
+    let _ = (work, row_work);
+    let mut state = init();
+    rows.chunks_mut(width)
+        .enumerate()
+        .try_for_each(|r| job(&mut state, r))
 }
 
 /// Runs `job(state, row_of_a, row_of_b)` on every row of the overlap of `a`
@@ -373,20 +378,21 @@ where
         };
         let acc_rows = &mut acc.cells_mut()[span.clone()];
         let seen_rows = &mut seen[span];
-        if wa.len() < PARALLEL_MIN_CELLS {
-            acc_rows
-                .chunks_mut(w)
-                .zip(seen_rows.chunks_mut(w))
-                .enumerate()
-                .try_for_each(row_job)?;
-        } else {
+        #[cfg(feature = "parallel")]
+        if wa.len() >= PARALLEL_MIN_CELLS {
             acc_rows
                 .par_chunks_mut(w)
                 .zip(seen_rows.par_chunks_mut(w))
                 .enumerate()
                 .with_min_len((PARALLEL_MIN_CELLS / 4 / wa.width).max(1))
                 .try_for_each(row_job)?;
+            continue;
         }
+        acc_rows
+            .chunks_mut(w)
+            .zip(seen_rows.chunks_mut(w))
+            .enumerate()
+            .try_for_each(row_job)?;
     }
     Ok(acc)
 }

@@ -72,6 +72,7 @@ pub enum GridError {
 
 impl GridError {
     /// An I/O error on `path`.
+    #[cfg(any(feature = "io", feature = "render"))]
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         GridError::Io {
             path: path.into(),
@@ -80,6 +81,7 @@ impl GridError {
     }
 
     /// A malformed file at `path`.
+    #[cfg(feature = "io")]
     pub(crate) fn bad_file(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
         GridError::BadFile {
             path: path.into(),

@@ -7,7 +7,8 @@
 use crate::GridError;
 
 /// An axis-aligned box in ENU metres: `[min_x, max_x) × [min_y, max_y)`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "io", derive(serde::Serialize, serde::Deserialize))]
 pub struct Extent {
     /// West edge (m).
     pub min_x: f64,
@@ -21,6 +22,15 @@ pub struct Extent {
 
 impl Extent {
     /// The smallest box holding both.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use cogrid_grid::Extent;
+    /// let a = Extent { min_x: 0.0, min_y: 0.0, max_x: 1.0, max_y: 1.0 };
+    /// let b = Extent { min_x: 2.0, min_y: -1.0, max_x: 3.0, max_y: 0.5 };
+    /// assert_eq!(a.union(&b), Extent { min_x: 0.0, min_y: -1.0, max_x: 3.0, max_y: 1.0 });
+    /// ```
     pub fn union(&self, other: &Extent) -> Extent {
         Extent {
             min_x: self.min_x.min(other.min_x),
@@ -28,6 +38,59 @@ impl Extent {
             max_x: self.max_x.max(other.max_x),
             max_y: self.max_y.max(other.max_y),
         }
+    }
+
+    /// The common part of both boxes; `None` if they share no area (they are
+    /// disjoint or only touch: `min ≥ max` on an axis).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use cogrid_grid::Extent;
+    /// let a = Extent { min_x: 0.0, min_y: 0.0, max_x: 2.0, max_y: 2.0 };
+    /// let b = Extent { min_x: 1.0, min_y: -1.0, max_x: 3.0, max_y: 1.0 };
+    /// assert_eq!(a.intersection(&b), Some(Extent { min_x: 1.0, min_y: 0.0, max_x: 2.0, max_y: 1.0 }));
+    /// let far = Extent { min_x: 2.0, min_y: 0.0, max_x: 3.0, max_y: 1.0 };
+    /// assert_eq!(a.intersection(&far), None); // touching edges only
+    /// ```
+    pub fn intersection(&self, other: &Extent) -> Option<Extent> {
+        let e = Extent {
+            min_x: self.min_x.max(other.min_x),
+            min_y: self.min_y.max(other.min_y),
+            max_x: self.max_x.min(other.max_x),
+            max_y: self.max_y.min(other.max_y),
+        };
+        (e.min_x < e.max_x && e.min_y < e.max_y).then_some(e)
+    }
+
+    /// The smallest box holding every point `[x, y]` (its edges through the
+    /// extreme points, so a single point gives a box of zero area); `None`
+    /// for no point. NaN coordinates are ignored (as by `f64::min`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use cogrid_grid::Extent;
+    /// let e = Extent::from_points([[1.0, 2.0], [-1.0, 5.0], [0.0, 3.0]]).unwrap();
+    /// assert_eq!(e, Extent { min_x: -1.0, min_y: 2.0, max_x: 1.0, max_y: 5.0 });
+    /// assert_eq!(Extent::from_points(std::iter::empty()), None);
+    /// ```
+    pub fn from_points(points: impl IntoIterator<Item = [f64; 2]>) -> Option<Extent> {
+        let e = points.into_iter().fold(
+            Extent {
+                min_x: f64::INFINITY,
+                min_y: f64::INFINITY,
+                max_x: f64::NEG_INFINITY,
+                max_y: f64::NEG_INFINITY,
+            },
+            |e, [x, y]| Extent {
+                min_x: e.min_x.min(x),
+                min_y: e.min_y.min(y),
+                max_x: e.max_x.max(x),
+                max_y: e.max_y.max(y),
+            },
+        );
+        (e.min_x <= e.max_x && e.min_y <= e.max_y).then_some(e)
     }
 }
 
@@ -39,7 +102,8 @@ impl Extent {
 /// assert_eq!(g.cell_of(0.1, 0.1), Some((20, 20)));
 /// assert_eq!(g.cell_center(20, 20), (0.25, 0.25));
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "io", derive(serde::Serialize, serde::Deserialize))]
 pub struct GridGeometry {
     /// ENU x of the lower-left corner (m).
     pub origin_x: f64,

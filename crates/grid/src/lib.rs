@@ -8,8 +8,23 @@
 //!
 //! - [`combine`]: fuse grids with any rule (in parallel over rows), fold many;
 //! - [`decision`]: mass → label, per-class counts; [`convert`]: between kinds;
-//! - [`render`]: PNG pictures in the paper's colours, with a legend;
-//! - [`io`]: `.npy` + JSON sidecar, ROS map_server export, atomic writes.
+//! - `render` (feature `render`): PNG pictures in the paper's colours, with a legend;
+//! - `io` (feature `io`): `.npy` + JSON sidecar, ROS map_server export, atomic writes.
+//!
+//! Features, all on by default: `render` (the `image` crate), `io` (serde,
+//! serde_json, tempfile; also the serde derives of [`GridGeometry`] and
+//! [`Extent`]), `parallel` (rayon: fusion and [`Raster::map`] split rows over
+//! threads; without it they run on the calling thread, with the same
+//! results). With `default-features = false` the crate needs only dst-core,
+//! re-exported as [`dst`] so one dependency is enough:
+//!
+//! ```
+//! use cogrid_grid::dst::{rules::Conjunctive, FocalSet};
+//! use cogrid_grid::{combine, CategoricalGrid, GridGeometry};
+//! let g = GridGeometry::new(0.0, 0.0, 1.0, 2, 1).unwrap();
+//! let fused = combine::combine(&CategoricalGrid::filled(g, FocalSet::O), &CategoricalGrid::filled(g, FocalSet::P), &Conjunctive).unwrap();
+//! assert_eq!(fused.cells(), &[FocalSet::D; 2]);
+//! ```
 //!
 //! ```
 //! use cogrid_dst_core::{rules::Conjunctive, FocalSet};
@@ -22,16 +37,19 @@
 //! ```
 #![deny(missing_docs)]
 
-extern crate cogrid_dst_core as dst;
+/// The DST core this crate is built on (`cogrid-dst-core`): masses, rules, decisions.
+pub extern crate cogrid_dst_core as dst;
 
 pub mod combine;
 pub mod convert;
 pub mod decision;
 mod error;
 mod geometry;
+#[cfg(any(feature = "io", feature = "render"))]
 pub mod io;
 mod lattice;
 mod raster;
+#[cfg(feature = "render")]
 pub mod render;
 mod window;
 
@@ -40,3 +58,7 @@ pub use geometry::{Extent, GridGeometry};
 pub use lattice::{Lattice, Overlap, LATTICE_TOLERANCE, RESOLUTION_TOLERANCE};
 pub use raster::{CategoricalGrid, MapGrid, MassGrid, Raster};
 pub use window::Window;
+
+/// The picture type of [`render`] (`image::RgbImage`), so callers need no `image` dependency.
+#[cfg(feature = "render")]
+pub use image::RgbImage;

@@ -1,6 +1,7 @@
 //! A row-major raster generic over its cell type, with its geometry.
 
 use dst::{FocalSet, MapSet, Mass};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
 use crate::GridGeometry;
@@ -110,11 +111,14 @@ impl<T> Raster<T> {
     where
         T: Sync,
     {
+        #[cfg(feature = "parallel")]
         let cells = if self.cells.len() < crate::combine::PARALLEL_MIN_CELLS {
             self.cells.iter().map(f).collect()
         } else {
             self.cells.par_iter().with_min_len(4096).map(f).collect()
         };
+        #[cfg(not(feature = "parallel"))]
+        let cells = self.cells.iter().map(f).collect();
         Raster {
             geometry: self.geometry,
             cells,

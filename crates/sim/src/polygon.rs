@@ -1,5 +1,7 @@
 //! Planar polygons (ENU metres): containment and bounds.
 
+use cogrid_grid::Extent;
+
 /// `true` if `(x, y)` is inside the polygon (even–odd rule; vertices in any order,
 /// closing edge implied). Points exactly on an edge may fall either side.
 pub fn contains(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
@@ -25,21 +27,14 @@ pub fn bounds(poly: &[[f64; 2]]) -> [f64; 4] {
 /// Axis-aligned bounds `[min_x, min_y, max_x, max_y]` of any points
 /// (infinite and empty, `min > max`, if there are none).
 pub(crate) fn points_bounds<'a>(points: impl IntoIterator<Item = &'a [f64; 2]>) -> [f64; 4] {
-    points.into_iter().fold(
+    Extent::from_points(points.into_iter().copied()).map_or(
         [
             f64::INFINITY,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ],
-        |b, p| {
-            [
-                b[0].min(p[0]),
-                b[1].min(p[1]),
-                b[2].max(p[0]),
-                b[3].max(p[1]),
-            ]
-        },
+        |e| [e.min_x, e.min_y, e.max_x, e.max_y],
     )
 }
 
