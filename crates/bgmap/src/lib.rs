@@ -51,7 +51,6 @@ mod observation;
 mod params;
 pub mod runs;
 pub mod smoother;
-mod step_tables;
 mod swept;
 
 pub use accumulator::RunAccumulator;

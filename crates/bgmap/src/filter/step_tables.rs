@@ -22,8 +22,8 @@
 
 use cogrid_dst_core::{FocalSet, Mass};
 
-use crate::filter::Ager;
-use crate::FilterCombination;
+use super::age::Ager;
+use super::params::FilterCombination;
 use cogrid_dst_core::rules::one_set::{
     conjunctive as conjunctive_categorical, map_priority as map_priority_categorical_map,
 };
@@ -131,7 +131,7 @@ fn sum16(v: &[f32; 16]) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::filter::{combine, combine_vacuous};
+    use crate::filter::age::{combine, combine_vacuous};
     use crate::{DynamicDecay, FilterParams};
     use proptest::prelude::*;
 
@@ -168,7 +168,7 @@ mod tests {
             to_free in any::<bool>(), conj in any::<bool>(),
         ) {
             let p = params(a, ad, to_free, conj);
-            let ager = p.ager().unwrap();
+            let ager = Ager::of(&p).unwrap();
             let t = StepTables::new(ager, p.combination);
             let c = FocalSet::from_bits_retain(c);
             let want = combine(p.combination, &ager.apply(&m), &Mass::categorical(c)).unwrap();
@@ -182,7 +182,7 @@ mod tests {
     #[test]
     fn atoms_collapse_under_observation_priority() {
         let t = StepTables::new(
-            FilterParams::default().ager().unwrap(),
+            Ager::of(&FilterParams::default()).unwrap(),
             FilterCombination::ObservationPriority,
         );
         for a in [FocalSet::F, FocalSet::I, FocalSet::S, FocalSet::D] {
@@ -192,7 +192,7 @@ mod tests {
             assert_eq!(t.routes[a.index()], Route::Fold);
         }
         let t = StepTables::new(
-            FilterParams::default().ager().unwrap(),
+            Ager::of(&FilterParams::default()).unwrap(),
             FilterCombination::Conjunctive,
         );
         // Only the empty observation sends everything to one set (∅).
