@@ -21,6 +21,7 @@
 //! println!("{}", report.table());
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub use cogrid_bgmap as bgmap;
 pub use cogrid_dst_core as dst;
@@ -64,3 +65,8 @@ pub use report::{
 pub use source::{FrameScan, FrameSource, MemoryFrames, RecordingFrames, SimFrames};
 pub use tracker::{ObjectTracker, TrackedObject};
 pub use truth::{RasterFn, StaticTruth, Truth, TruthBoxes};
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -36,6 +36,7 @@
 //! assert_eq!(fin.cells(), &[FocalSet::D, FocalSet::I]);
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod accumulator;
 mod background;
@@ -71,3 +72,8 @@ pub use observation::Observation;
 pub use params::{BgmapParams, MapParams, PassableRule, UnclassifiedOccupancy};
 pub use runs::{CellRuns, RunKind};
 pub use smoother::filter_sequence;
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

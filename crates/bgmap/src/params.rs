@@ -25,7 +25,7 @@ pub enum PassableRule {
     LongestFreeRun,
     /// The paper's, or motion: at least `min_departures` times, movable or
     /// unclassified occupancy was followed by `departure_free_frames` free
-    /// observations in a row (see [`Departures`](crate::Departures)).
+    /// observations in a row (see `Departures`).
     MotionEvidence,
 }
 
@@ -63,7 +63,7 @@ pub struct MapParams {
     /// [`PassableRule::MotionEvidence`]: an S cell becomes Θ_M when fewer
     /// than this percentage of the S cells around it were occupied during its
     /// own occupied run (swept by something that moved, see
-    /// [`crate::swept`]); 0 keeps every S cell.
+    /// `swept`); 0 keeps every S cell.
     pub swept_overlap_percent: u32,
     /// [`PassableRule::MotionEvidence`]: the neighbourhood of that test, in
     /// cells (Chebyshev radius).

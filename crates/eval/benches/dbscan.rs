@@ -19,6 +19,7 @@ use criterion::{
 /// CPU time of the calling thread (`CLOCK_THREAD_CPUTIME_ID`).
 struct ThreadCpu;
 
+#[allow(unsafe_code)] // one FFI call to the CPU clock (the workspace denies unsafe)
 fn thread_cpu_now() -> Duration {
     let mut ts = libc::timespec {
         tv_sec: 0,

@@ -16,6 +16,7 @@
 //!
 //! Units: metres, ENU, right-handed; headings in radians from +x.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod assign;
 pub mod cells;
@@ -51,3 +52,8 @@ pub use protocol::Protocol;
 pub use roi::{Roi, RoiMode, BOUNDARY_TOLERANCE};
 pub use tracking::{Tracked, TrackingFrame};
 pub use visibility::Visibility;
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -36,6 +36,7 @@
 //! assert!(fused.cells().iter().all(|&s| s == FocalSet::D));
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 /// The DST core this crate is built on (`cogrid-dst-core`): masses, rules, decisions.
 pub extern crate cogrid_dst_core as dst;
@@ -62,3 +63,8 @@ pub use window::Window;
 /// The picture type of [`render`] (`image::RgbImage`), so callers need no `image` dependency.
 #[cfg(feature = "render")]
 pub use image::RgbImage;
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

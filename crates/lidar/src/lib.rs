@@ -4,6 +4,7 @@
 //! Frames: a [`PointCloud`] is in its sensor frame; poses map sensor → ENU
 //! (metres, right-handed, yaw from +x).
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod classes;
 mod cloud;
@@ -19,3 +20,8 @@ pub use cloud::PointCloud;
 pub use error::LidarError;
 pub use segmentation::Segmentation;
 pub use sensor::SensorModel;
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

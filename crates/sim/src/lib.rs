@@ -34,6 +34,7 @@
 //! in radians from +x, times in seconds; scans are in their sensor frame and
 //! poses map sensor → ENU.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod caster;
 mod default_scenario;
@@ -66,3 +67,8 @@ pub use write::{
 };
 
 pub use cogrid_lidar::formats::recording::{SourceInfo, SourceKind, VehicleBody};
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

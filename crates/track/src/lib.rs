@@ -34,6 +34,7 @@
 //! Units: metres, ENU (x east, y north), right-handed; headings in radians,
 //! yaw of the length axis from +x, counter-clockwise, in (−π, π]; times in seconds.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod boxfit;
 mod config;
@@ -57,3 +58,8 @@ pub use input::{
 pub use output::{ObjectClass, TrackRow, Tracks};
 pub use segments::{split_oversized, static_objects, StaticBox};
 pub use tracker::Tracker;
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

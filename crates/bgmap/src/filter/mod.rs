@@ -15,7 +15,7 @@
 //!      to Θ. Mass on those sets fades by (1 − α)(1 − α_D) per step,
 //!      everything else (P and Θ included) by (1 − α).
 //!    - [`DynamicDecay::TowardsIgnorance`], dst-core's
-//!      [`DiscountRates::dynamic`]: every set A ≠ Θ holding D (P included)
+//!      [`DiscountRates::dynamic`](cogrid_dst_core::discount::DiscountRates::dynamic): every set A ≠ Θ holding D (P included)
 //!      keeps (1 − α)(1 − α_D) of its mass, the rest goes to Θ; steps 1 and
 //!      2 are then one discount.
 //! 3. **Combine** the discounted grid m' with the observation o:
@@ -32,7 +32,7 @@
 //!
 //! Cells outside the observation's window are combined with the vacuous mass
 //! (for `ObservationPriority` this moves m'(∅) to Θ; for `Conjunctive` it
-//! is the identity). The state is a dense [`MassGrid`] over the filter's
+//! is the identity). The state is a dense [`MassGrid`](cogrid_grid::MassGrid) over the filter's
 //! geometry (64 bytes per cell). A step costs time proportional to the
 //! filter's grid (every cell is discounted), rows in parallel, one pass per
 //! cell: binary observations (and binary masses inside dense ones) take the

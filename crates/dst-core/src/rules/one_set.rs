@@ -4,8 +4,8 @@
 //!
 //! With B fixed, B ∩ C = A holds exactly for C = A ∪ X, X ⊆ Θ ∖ B. So
 //! folding away, one by one, each atom j ∉ B (m(C) joins m(C ∖ {j})) leaves
-//! v[A] = Σ_{C ∩ B = A} m(C) — the conjunctive combination with the
-//! categorical mass on B. The map-priority rule then moves v[∅] (the mass
+//! v\[A\] = Σ_{C ∩ B = A} m(C) — the conjunctive combination with the
+//! categorical mass on B. The map-priority rule then moves v\[∅\] (the mass
 //! disjoint from B) to B. B is dispatched to a compile-time constant, so each
 //! case is straight-line code; spatially coherent maps predict the dispatch.
 

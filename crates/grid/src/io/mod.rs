@@ -11,7 +11,7 @@
 //!
 //! Loading checks everything: a wrong dtype or shape, a truncated array, a
 //! value outside 0..16, an invalid mass, an unknown sidecar field or a sidecar
-//! that does not match the array is a [`GridError::BadFile`] naming the file.
+//! that does not match the array is a [`GridError::BadFile`](crate::GridError::BadFile) naming the file.
 //! Every write is atomic ([`atomic`]).
 //!
 //! ```

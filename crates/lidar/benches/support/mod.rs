@@ -12,6 +12,7 @@ pub struct CpuTime {
 }
 
 #[cfg(target_os = "linux")]
+#[allow(unsafe_code)] // one FFI call to the CPU clock (the workspace denies unsafe)
 fn cpu_ns(process: bool) -> u64 {
     #[repr(C)]
     struct Timespec {

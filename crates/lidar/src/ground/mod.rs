@@ -30,7 +30,7 @@
 //!
 //! Bad input never panics and is never ground: points with a non-finite
 //! coordinate are dropped and counted, returns far below their neighbours
-//! (reflections) are left out of the ground estimate ([`outliers`]), and a
+//! (reflections) are left out of the ground estimate (`outliers`), and a
 //! scan with nothing below the sensor is flagged and gets no ground label
 //! ([`GroundReport`]; [`GroundSegmenter::segment_checked`] makes both errors).
 //!

@@ -233,7 +233,7 @@ impl SensorConfig {
     /// The defaults with a recorded vehicle's body: the footprint is the body
     /// box placed relative to the **sensor** pose (its centre is at `−mount`
     /// in the sensor frame, whose axes are the vehicle's), and the crop box is
-    /// the body box in the sensor frame grown by [`BODY_CROP_MARGIN`], from the
+    /// the body box in the sensor frame grown by `BODY_CROP_MARGIN`, from the
     /// ground under the body to its roof.
     pub fn for_vehicle(body: &VehicleBody) -> Self {
         let [mx, my, mz] = body.mount.map(|v| v as f32);

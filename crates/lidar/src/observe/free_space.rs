@@ -7,7 +7,7 @@
 //! every cell it crosses before the return's own cell gets free evidence.
 //! A dense scan (124 k returns × hundreds of cells) makes that slow.
 //!
-//! **Polar approximation** ([`FreeSpaceMode::Polar`], the default): the
+//! **Polar approximation** ([`FreeSpaceMode::Polar`](super::FreeSpaceMode::Polar), the default): the
 //! returns are binned by azimuth (`B` equal bins around the sensor); per bin,
 //! one return's segment is traced, with the very same start, end and
 //! traversal as the reference: the bin's *nearest in-band obstacle* return if
