@@ -521,7 +521,6 @@ impl FinalPass<'_, '_> {
                     },
                     FocalSet::THETA,
                 );
-                let mut err = None;
                 // Decisions and "mostly dynamic" flags of each final grid, without the dense grid.
                 let mut decided = CategoricalGrid::filled(window, FocalSet::THETA);
                 let mut dynamic = Raster::filled(window, false);
@@ -530,19 +529,14 @@ impl FinalPass<'_, '_> {
                     &params,
                     observed.fused.len(),
                     |k| Ok(ObsRef(observed.fused[k].as_ref(), &vacuous)),
-                    |k, state| {
+                    |k, state| -> Result<(), PipelineError> {
                         if observed.fused[k].is_none() {
                             return Ok(());
                         }
                         wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
-                        per_frame(k, FinalGrid::Decided(&decided, &dynamic)).map_err(|e| {
-                            let msg = e.to_string();
-                            err = Some(e);
-                            cogrid_bgmap::BgmapError::Source(msg.into())
-                        })
+                        per_frame(k, FinalGrid::Decided(&decided, &dynamic))
                     },
-                )
-                .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
+                )?;
             }
         }
         if let (Some(out), Some(m)) = (outputs, masks) {

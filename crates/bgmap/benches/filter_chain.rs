@@ -228,7 +228,7 @@ fn chain(c: &mut Criterion) {
                         window(),
                         &params,
                         frames.len(),
-                        |t| Ok(&frames[t]),
+                        |t| Ok::<_, cogrid_bgmap::BgmapError>(&frames[t]),
                         |_, s| {
                             sum += s.cells()[0].get(FocalSet::F);
                             Ok(())

@@ -3,8 +3,8 @@
 //! objects.
 
 use cogrid_bgmap::{
-    discount_dynamic, filter_sequence, DynamicDecay, FilterCombination, FilterMode, FilterParams,
-    ForwardFilter, MapFusion,
+    discount_dynamic, filter_sequence, BgmapError, DynamicDecay, FilterCombination, FilterMode,
+    FilterParams, ForwardFilter, MapFusion,
 };
 use cogrid_dst_core::discount::DiscountRates;
 use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
@@ -55,7 +55,7 @@ fn run(p: &FilterParams, frames: &[CategoricalGrid]) -> Vec<MassGrid> {
         geom(),
         p,
         frames.len(),
-        |t| Ok(&frames[t]),
+        |t| Ok::<_, BgmapError>(&frames[t]),
         |t, s| {
             assert_eq!(t, out.len());
             out.push(s.clone());
@@ -298,7 +298,7 @@ fn smoothing_fills_an_occlusion_from_both_sides() {
             g,
             &p,
             frames.len(),
-            |t| Ok(&frames[t]),
+            |t| Ok::<_, BgmapError>(&frames[t]),
             |_, s| {
                 v.push(s[(0, 0)].get(FocalSet::I));
                 Ok(())
@@ -320,7 +320,7 @@ fn empty_sequence_and_source_errors() {
         ..FilterParams::default()
     };
     let mut called = false;
-    filter_sequence::<&CategoricalGrid, _, _>(
+    filter_sequence::<&CategoricalGrid, _, _, BgmapError>(
         geom(),
         &p,
         0,
@@ -332,7 +332,7 @@ fn empty_sequence_and_source_errors() {
     )
     .unwrap();
     assert!(!called);
-    let err = filter_sequence::<&CategoricalGrid, _, _>(
+    let err = filter_sequence::<&CategoricalGrid, _, _, BgmapError>(
         geom(),
         &p,
         3,
@@ -344,7 +344,39 @@ fn empty_sequence_and_source_errors() {
         |_, _| Ok(()),
     )
     .unwrap_err();
-    assert!(err.to_string().contains("missing"), "{err}");
+    // The cause is in the chain, printed once (not repeated in the message).
+    let cause = std::error::Error::source(&err).expect("the source's error is the cause");
+    assert!(cause.to_string().contains("missing"), "{cause}");
+    assert!(!err.to_string().contains("missing"), "{err}");
+
+    // A caller's own error type goes through unchanged.
+    #[derive(Debug, PartialEq)]
+    enum Mine {
+        Gone(usize),
+        Filter(String),
+    }
+    impl From<BgmapError> for Mine {
+        fn from(e: BgmapError) -> Self {
+            Mine::Filter(e.to_string())
+        }
+    }
+    let mine = filter_sequence(
+        geom(),
+        &p,
+        3,
+        |t| Err::<&CategoricalGrid, _>(Mine::Gone(t)),
+        |_, _| Ok(()),
+    );
+    assert_eq!(mine, Err(Mine::Gone(2))); // forward + backward reads the last frame first
+    let bad = FilterParams { discount: 2.0, ..p };
+    let mine = filter_sequence(
+        geom(),
+        &bad,
+        3,
+        |t| Err::<&CategoricalGrid, _>(Mine::Gone(t)),
+        |_, _| Ok(()),
+    );
+    assert!(matches!(mine, Err(Mine::Filter(m)) if m.contains("discount")));
 }
 
 fn arb_dense_frame() -> impl Strategy<Value = MassGrid> {

@@ -107,7 +107,7 @@ fn the_street_maps_and_fuses_as_the_paper_says() {
         *map.geometry(),
         &params,
         t + 1,
-        |i| Ok(&frames[i]),
+        |i| Ok::<_, cogrid_bgmap::BgmapError>(&frames[i]),
         |i, s| {
             if i == t {
                 at_t = Some(fusion.fuse_mass(s).unwrap());

@@ -2,6 +2,7 @@
 
 /// Why a mass function was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum MassError {
     /// A mass is NaN or infinite.
     #[error("mass on {set} is not finite ({value})")]
@@ -55,4 +56,38 @@ pub enum MassError {
     /// Conditioning on a set of zero plausibility.
     #[error("conditioning on {0} whose plausibility is zero")]
     ZeroPlausibility(String),
+}
+
+/// Walks `e`'s `source()` chain and fails if a message repeats the text of
+/// its cause (so a report printing every cause shows each once).
+#[cfg(test)]
+pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
+    let mut msg = e.to_string();
+    let mut cause = e.source();
+    let mut depth = 0;
+    while let Some(c) = cause {
+        let text = c.to_string();
+        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
+        msg = text;
+        cause = c.source();
+        depth += 1;
+    }
+    assert!(depth < 16, "cause chain too deep");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_variant_has_a_cause_to_repeat() {
+        let all = [
+            MassError::TotalConflict,
+            MassError::LengthMismatch { a: 1, b: 2, out: 3 },
+        ];
+        for e in &all {
+            assert_each_cause_once(e);
+            assert!(std::error::Error::source(e).is_none());
+        }
+    }
 }

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 /// What went wrong while extracting objects or scoring them.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum EvalError {
     /// A parameter is out of its domain (for example `eps ≤ 0` or a NaN gate).
     #[error("invalid parameter {name}: {reason}")]
@@ -161,4 +162,37 @@ const BOM: char = '\u{feff}';
 /// The text without a leading byte-order mark.
 pub(crate) fn strip_bom(text: &str) -> &str {
     text.strip_prefix(BOM).unwrap_or(text)
+}
+
+/// Walks `e`'s `source()` chain and fails if a message repeats the text of
+/// its cause (so a report printing every cause shows each once).
+#[cfg(test)]
+pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
+    let mut msg = e.to_string();
+    let mut cause = e.source();
+    let mut depth = 0;
+    while let Some(c) = cause {
+        let text = c.to_string();
+        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
+        msg = text;
+        cause = c.source();
+        depth += 1;
+    }
+    assert!(depth < 16, "cause chain too deep");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_cause_is_printed_once() {
+        let io = EvalError::Io {
+            path: "truth/keyframes.csv".into(),
+            source: std::io::Error::other("gone"),
+        };
+        assert_each_cause_once(&io);
+        assert!(std::error::Error::source(&io).is_some());
+        assert!(io.to_string().contains("keyframes.csv"));
+    }
 }

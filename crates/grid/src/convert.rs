@@ -63,7 +63,7 @@ pub fn coarsen_to_map(grid: &CategoricalGrid) -> Result<MapGrid, GridError> {
         return Err(GridError::NotMapSet {
             col: i % w,
             row: i / w,
-            set: grid.cells()[i].to_string(),
+            set: grid.cells()[i],
         });
     }
     Ok(grid.map(|s| coarsen_set(*s).unwrap_or(MapSet::THETA)))

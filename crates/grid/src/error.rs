@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// What went wrong with a grid.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum GridError {
     /// A geometry with a bad resolution or origin.
     #[error("bad grid geometry: {0}")]
@@ -12,7 +13,7 @@ pub enum GridError {
     #[error("lattice mismatch: {0}")]
     LatticeMismatch(String),
     /// Combination failed (for example Dempster's rule on total conflict).
-    #[error("combination failed: {0}")]
+    #[error(transparent)]
     Mass(#[from] dst::MassError),
     /// A window (sub-rectangle) does not fit in the raster it addresses.
     #[error("window {window} does not fit in a {width}×{height} raster")]
@@ -47,11 +48,11 @@ pub enum GridError {
         col: usize,
         /// Row of the first offending cell.
         row: usize,
-        /// The set found, displayed.
-        set: String,
+        /// The set found.
+        set: dst::FocalSet,
     },
     /// Reading or writing a file failed at the operating-system level.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: I/O error", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -87,5 +88,41 @@ impl GridError {
             path: path.into(),
             reason: reason.into(),
         }
+    }
+}
+
+/// Walks `e`'s `source()` chain and fails if a message repeats the text of
+/// its cause (so a report printing every cause shows each once).
+#[cfg(test)]
+pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
+    let mut msg = e.to_string();
+    let mut cause = e.source();
+    let mut depth = 0;
+    while let Some(c) = cause {
+        let text = c.to_string();
+        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
+        msg = text;
+        cause = c.source();
+        depth += 1;
+    }
+    assert!(depth < 16, "cause chain too deep");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_cause_is_printed_once() {
+        let io = GridError::Io {
+            path: "x.npy".into(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "gone"),
+        };
+        assert_each_cause_once(&io);
+        assert!(io.to_string().contains("x.npy"));
+        assert!(std::error::Error::source(&io).is_some());
+        let mass = GridError::from(dst::MassError::TotalConflict);
+        assert_each_cause_once(&mass);
+        assert_eq!(mass.to_string(), dst::MassError::TotalConflict.to_string());
     }
 }

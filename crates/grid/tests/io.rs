@@ -357,3 +357,18 @@ fn written_files_are_world_readable() {
         assert_eq!(mode & 0o044, 0o044, "{} has mode {mode:o}", f.display());
     }
 }
+
+#[test]
+fn a_missing_array_is_named_not_its_sidecar() {
+    let dir = std::env::temp_dir().join(format!("cogrid-io-missing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("x.npy");
+    let err = cogrid_grid::io::load_categorical(&path).unwrap_err();
+    match &err {
+        GridError::Io { path: p, .. } => assert_eq!(p, &path),
+        other => panic!("expected an I/O error on x.npy, got {other:?}"),
+    }
+    assert!(err.to_string().contains("x.npy"), "{err}");
+    assert!(!err.to_string().contains("x.json"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

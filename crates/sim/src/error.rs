@@ -4,15 +4,16 @@ use std::path::PathBuf;
 
 /// What went wrong building or writing a simulation.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
     /// The scenario TOML does not parse.
-    #[error("scenario TOML: {0}")]
+    #[error("scenario TOML does not parse")]
     Toml(#[from] toml::de::Error),
     /// The scenario parses but is not usable (the message says which field and why).
     #[error("invalid scenario: {0}")]
     Invalid(String),
     /// An I/O error on a file.
-    #[error("{path}: {source}")]
+    #[error("{path}: I/O error")]
     Io {
         /// The file.
         path: PathBuf,
@@ -44,5 +45,41 @@ impl SimError {
             path: path.into(),
             what: what.into(),
         }
+    }
+}
+
+/// Walks `e`'s `source()` chain and fails if a message repeats the text of
+/// its cause (so a report printing every cause shows each once).
+#[cfg(test)]
+pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
+    let mut msg = e.to_string();
+    let mut cause = e.source();
+    let mut depth = 0;
+    while let Some(c) = cause {
+        let text = c.to_string();
+        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
+        msg = text;
+        cause = c.source();
+        depth += 1;
+    }
+    assert!(depth < 16, "cause chain too deep");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_cause_is_printed_once() {
+        let toml = SimError::from(toml::from_str::<toml::Value>("a = ").unwrap_err());
+        let io = SimError::Io {
+            path: "s/truth/boxes.csv".into(),
+            source: std::io::Error::other("full"),
+        };
+        for e in [&toml, &io] {
+            assert_each_cause_once(e);
+            assert!(std::error::Error::source(e).is_some());
+        }
+        assert!(io.to_string().contains("boxes.csv"));
     }
 }

@@ -51,8 +51,20 @@ use cogrid_dst_core::rules::one_set::map_priority_dense;
 /// reference works). Forward + backward calls it several times per frame,
 /// out of order; the other modes once per frame, in order.
 ///
+/// The callbacks may fail with the caller's own error type `X` (any type a
+/// [`BgmapError`] converts into, `BgmapError` itself included); the filter's
+/// own errors are converted with `X::from`.
+///
+/// # Errors
+///
+/// [`BgmapError::BadParams`] on rates outside [0, 1], a lattice or geometry
+/// mismatch of an observation, a rule error, or the first error of a callback
+/// (returned as is).
+///
+/// # Examples
+///
 /// ```
-/// use cogrid_bgmap::{filter_sequence, FilterMode, FilterParams};
+/// use cogrid_bgmap::{filter_sequence, BgmapError, FilterMode, FilterParams};
 /// use cogrid_dst_core::FocalSet;
 /// use cogrid_grid::{CategoricalGrid, GridGeometry};
 /// let g = GridGeometry::new(0.0, 0.0, 0.2, 3, 3).unwrap();
@@ -60,24 +72,25 @@ use cogrid_dst_core::rules::one_set::map_priority_dense;
 /// let grids: Vec<_> = frames.iter().map(|&a| CategoricalGrid::filled(g, a)).collect();
 /// let params = FilterParams { mode: FilterMode::ForwardBackward, ..FilterParams::default() };
 /// let mut free = vec![];
-/// filter_sequence(g, &params, 3, |t| Ok(&grids[t]), |_, s| {
+/// filter_sequence(g, &params, 3, |t| Ok::<_, BgmapError>(&grids[t]), |_, s| {
 ///     free.push(s[(1, 1)].get(FocalSet::F));
 ///     Ok(())
 /// }).unwrap();
 /// // The unobserved middle frame is filled in from both sides.
 /// assert!(free[1] > 0.9);
 /// ```
-pub fn filter_sequence<O, F, E>(
+pub fn filter_sequence<O, F, E, X>(
     geometry: GridGeometry,
     params: &FilterParams,
     frames: usize,
     mut observation: F,
     mut emit: E,
-) -> Result<(), BgmapError>
+) -> Result<(), X>
 where
     O: Observation,
-    F: FnMut(usize) -> Result<O, BgmapError>,
-    E: FnMut(usize, &MassGrid) -> Result<(), BgmapError>,
+    F: FnMut(usize) -> Result<O, X>,
+    E: FnMut(usize, &MassGrid) -> Result<(), X>,
+    X: From<BgmapError>,
 {
     params.validate()?;
     let mut state = Raster::filled(geometry, Mass::vacuous());
@@ -116,17 +129,18 @@ fn ceil_sqrt(n: usize) -> usize {
     k.max(1)
 }
 
-fn smooth<O, F, E>(
+fn smooth<O, F, E, X>(
     geometry: GridGeometry,
     params: &FilterParams,
     n: usize,
     mut observation: F,
     mut emit: E,
-) -> Result<(), BgmapError>
+) -> Result<(), X>
 where
     O: Observation,
-    F: FnMut(usize) -> Result<O, BgmapError>,
-    E: FnMut(usize, &MassGrid) -> Result<(), BgmapError>,
+    F: FnMut(usize) -> Result<O, X>,
+    E: FnMut(usize, &MassGrid) -> Result<(), X>,
+    X: From<BgmapError>,
 {
     if n == 0 {
         return Ok(());

@@ -67,6 +67,8 @@ pub fn save_dense(grid: &MassGrid, path: impl AsRef<Path>) -> Result<(), GridErr
 
 /// Reads the sidecar and array of `path`, checking kind, dtype and shape.
 fn open(path: &Path, kind: GridKind) -> Result<(Sidecar, npy::NpyArray), GridError> {
+    // A missing array is named as such (not as its missing sidecar).
+    std::fs::metadata(path).map_err(|e| GridError::io(path, e))?;
     let side_path = sidecar_path(path);
     let side = Sidecar::read(&side_path)?;
     if side.kind != kind {
