@@ -21,6 +21,7 @@
 //! println!("{}", report.table());
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub use cogrid_bgmap as bgmap;
 pub use cogrid_dst_core as dst;
@@ -35,7 +36,6 @@ mod config;
 pub mod convert;
 mod error;
 pub mod frame_marks;
-mod hit_priority;
 mod masks;
 mod memory;
 mod observe_pass;
@@ -52,9 +52,10 @@ mod truth;
 
 /// Moved to [`cogrid_bgmap::uncertain_borders`] (a background-map post-process); kept here for existing callers.
 pub use cogrid_bgmap::uncertain_borders;
+/// Moved to [`cogrid_dst_core::rules::HitPriority`] (a combination rule); kept here for existing callers.
+pub use cogrid_dst_core::rules::HitPriority;
 pub use config::{EvalConfig, OutputConfig, PipelineConfig};
 pub use error::PipelineError;
-pub use hit_priority::HitPriority;
 pub use masks::{FrameMask, FrameMasks, MaskCode, MaskSidecar, MaskWriter};
 pub use memory::peak_rss_bytes;
 pub use observe_pass::{sensor_config, FrameObservation, SkippedFrame};
@@ -66,3 +67,8 @@ pub use report::{
 pub use source::{FrameScan, FrameSource, MemoryFrames, RecordingFrames, SimFrames};
 pub use tracker::{ObjectTracker, TrackedObject};
 pub use truth::{RasterFn, StaticTruth, Truth, TruthBoxes};
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

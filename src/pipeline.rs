@@ -368,27 +368,10 @@ fn filter_window(
         return Ok(*map);
     };
     let m = map.extent();
-    let mut e = roi.polygon().iter().fold(
-        Extent {
-            min_x: f64::INFINITY,
-            min_y: f64::INFINITY,
-            max_x: f64::NEG_INFINITY,
-            max_y: f64::NEG_INFINITY,
-        },
-        |e, q| Extent {
-            min_x: e.min_x.min(q[0]),
-            min_y: e.min_y.min(q[1]),
-            max_x: e.max_x.max(q[0]),
-            max_y: e.max_y.max(q[1]),
-        },
-    );
-    e.min_x = e.min_x.max(m.min_x);
-    e.min_y = e.min_y.max(m.min_y);
-    e.max_x = e.max_x.min(m.max_x);
-    e.max_y = e.max_y.min(m.max_y);
-    if e.min_x >= e.max_x || e.min_y >= e.max_y {
+    let roi_box = Extent::from_points(roi.polygon().iter().copied());
+    let Some(e) = roi_box.and_then(|e| e.intersection(&m)) else {
         return Ok(*map);
-    }
+    };
     Ok(Lattice::new(cfg.resolution)?.covering(&e)?)
 }
 
@@ -546,12 +529,6 @@ impl FinalPass<'_, '_> {
                     },
                     FocalSet::THETA,
                 );
-                let err = std::cell::RefCell::new(None);
-                let keep = |e: PipelineError| {
-                    let msg = e.to_string();
-                    *err.borrow_mut() = Some(e);
-                    cogrid_bgmap::BgmapError::Source(msg.into())
-                };
                 // The frame read last: the filter asks for frame t just before it emits t.
                 let last: std::cell::RefCell<Option<(usize, Arc<Loaded<'_>>)>> = Default::default();
                 let load = |k: usize| -> Result<Option<Arc<Loaded<'_>>>, PipelineError> {
@@ -574,16 +551,15 @@ impl FinalPass<'_, '_> {
                     &params,
                     observed.fused.len(),
                     observed.spill_dir(),
-                    |k| Ok(ObsRef(load(k).map_err(keep)?, &vacuous)),
-                    |k, state| {
-                        let Some(l) = load(k).map_err(keep)? else {
+                    |k| Ok::<_, PipelineError>(ObsRef(load(k)?, &vacuous)),
+                    |k, state| -> Result<(), PipelineError> {
+                        let Some(l) = load(k)? else {
                             return Ok(());
                         };
                         wfusion.fuse_decide_into(state, &mut decided, &mut dynamic)?;
-                        per_frame(k, FinalGrid::Decided(&decided, &dynamic), &l).map_err(keep)
+                        per_frame(k, FinalGrid::Decided(&decided, &dynamic), &l)
                     },
-                )
-                .map_err(|e| err.take().unwrap_or(PipelineError::Bgmap(e)))?;
+                )?;
             }
         }
         if let (Some(out), Some(m)) = (outputs, masks) {

@@ -36,6 +36,7 @@
 //! assert_eq!(fin.cells(), &[FocalSet::D, FocalSet::I]);
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod accumulator;
 mod background;
@@ -47,31 +48,33 @@ mod error;
 mod extent;
 pub mod filter;
 mod final_grid;
-mod kernels;
 mod motion;
 mod observation;
 mod params;
 pub mod runs;
 pub mod smoother;
-mod step_tables;
 mod swept;
-#[cfg(test)]
-mod test_support;
 
 pub use accumulator::RunAccumulator;
 pub use background::accumulate_sequence;
 pub use border::uncertain_borders;
 pub use category::Category;
 pub use classify::{classify_cell, map_masses};
+/// Moved to [`cogrid_dst_core::rules::one_set::map_priority`] (a one-set rule kernel); kept here for existing callers.
+pub use cogrid_dst_core::rules::one_set::map_priority as map_priority_categorical_map;
 pub use error::BgmapError;
 pub use extent::{map_geometry, MapExtent};
 pub use filter::{
     discount_dynamic, DynamicDecay, FilterCombination, FilterMode, FilterParams, ForwardFilter,
 };
 pub use final_grid::MapFusion;
-pub use kernels::map_priority_categorical_map;
 pub(crate) use motion::{Departures, OccupiedSpan};
 pub use observation::Observation;
 pub use params::{BgmapParams, MapParams, PassableRule, UnclassifiedOccupancy};
 pub use runs::{CellRuns, RunKind};
 pub use smoother::{filter_sequence, filter_sequence_spilled, SPILLED_BLOCK_MAX};
+
+/// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

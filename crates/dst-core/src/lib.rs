@@ -13,7 +13,9 @@
 //!   binary masses ([`rules::categorical`]);
 //! - [`transforms`] and [`mobius`] give belief, plausibility, commonality and
 //!   implicability; [`pignistic()`], [`discount()`], [`condition()`] and
-//!   [`decision`] the rest.
+//!   [`decision`] the rest;
+//! - with the feature `proptest`, `strategies` gives proptest strategies and
+//!   `Arbitrary` impls for these types (and the tolerance of each law).
 //!
 //! Occupancy seen on passable space is a dynamic object, O ∩ P = D:
 //!
@@ -49,6 +51,8 @@ pub mod mobius;
 mod pignistic;
 pub mod rules;
 mod sparse;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 pub mod transforms;
 
 pub use conditioning::{condition, condition_unnormalised};
@@ -57,7 +61,7 @@ pub use error::MassError;
 pub use focal::FocalSet;
 pub use map_frame::{MapMass, MapSet};
 pub use mass::{Mass, MASS_TOLERANCE};
-pub use pignistic::{pignistic, Pignistic};
+pub use pignistic::{pignistic, pignistic_unnormalised, Pignistic};
 pub use sparse::{SparseMass, SPARSE_INLINE};
 
 /// The README's example, compiled and run as a doc test.
