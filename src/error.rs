@@ -53,11 +53,28 @@ pub enum PipelineError {
     #[error(transparent)]
     Track(#[from] cogrid_track::TrackError),
     /// Writing an output failed.
-    #[error("{path}: {source}")]
+    #[error("{}: I/O error", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The underlying error.
         source: std::io::Error,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain prints each cause once: no message repeats its cause's text.
+    #[test]
+    fn io_errors_name_the_file_and_leave_the_cause_to_the_chain() {
+        let e = PipelineError::Io {
+            path: PathBuf::from("out/metrics.json"),
+            source: std::io::Error::other("disk full"),
+        };
+        assert_eq!(e.to_string(), "out/metrics.json: I/O error");
+        let cause = std::error::Error::source(&e).unwrap().to_string();
+        assert_eq!(cause, "disk full");
+    }
 }

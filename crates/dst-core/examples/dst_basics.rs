@@ -1,9 +1,9 @@
 //! The mass algebra in a page: focal sets, masses, rules, the map frame.
 //!
-//! Run: `cargo run --release --example dst_basics`
+//! Run: `cargo run --release -p cogrid-dst-core --example dst_basics` (builds dst-core only).
 
-use cogrid::dst::rules::{Conjunctive, MapPriority, Rule};
-use cogrid::dst::{decision, FocalSet, MapSet, Mass};
+use cogrid_dst_core::rules::{Conjunctive, MapPriority, Rule};
+use cogrid_dst_core::{decision, FocalSet, MapSet, Mass};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The frame Θ = {F, I, S, D}; named sets are unions of atoms.
