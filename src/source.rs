@@ -203,7 +203,7 @@ impl FrameSource for SimFrames<'_> {
         Ok(f.scans
             .into_iter()
             .map(|s| FrameScan {
-                source: s.source.0,
+                source: s.source.0 as usize,
                 time: f.time,
                 cloud: s.cloud,
                 pose: s.pose,

@@ -25,7 +25,7 @@
 //! let sim = Simulator::new(&sc).unwrap();
 //! let frame = sim.simulate_frame(0);
 //! for scan in &frame.scans {
-//!     let info = &sim.sources()[scan.source.0];
+//!     let info = &sim.sources()[scan.source.0 as usize];
 //!     println!("{}: {} points", info.name, scan.cloud.len());
 //! }
 //! ```

@@ -19,9 +19,9 @@ use crate::truth::{FrameTruth, StaticObject, TruthBox};
 use crate::world::World;
 use crate::SimError;
 
-/// Index of a source in [`Simulator::sources`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct SourceId(pub usize);
+/// A source of the run: its index in [`Simulator::sources`], as lidar's
+/// [`SourceId`] (one source identity across the crates).
+pub use cogrid_lidar::observe::SourceId;
 
 /// One source's scan of a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -209,7 +209,7 @@ impl Simulator {
 
     /// Exact sensor → ENU pose of a source at time `t`.
     pub fn true_pose(&self, source: SourceId, t: f64) -> Isometry3<f64> {
-        match &self.sources[source.0].mount {
+        match &self.sources[source.0 as usize].mount {
             Mount::Roadside { pose } => *pose,
             Mount::Vehicle { user, mount } => {
                 let u = &self.world.users[*user];
@@ -236,7 +236,7 @@ impl Simulator {
     /// error for roadside units).
     pub fn noisy_pose(&self, source: SourceId, k: usize) -> Isometry3<f64> {
         let truth = self.true_pose(source, self.frame_time(k));
-        let src = &self.sources[source.0];
+        let src = &self.sources[source.0 as usize];
         let err = match src.mount {
             Mount::Roadside { .. } => src.calibration,
             Mount::Vehicle { .. } => {
@@ -336,7 +336,7 @@ impl Simulator {
         let slope = (g.slope_x as f32, g.slope_y as f32);
         let static_len = self.world.statics.len() as u32;
         let poses: Vec<Isometry3<f64>> = (0..self.sources.len())
-            .map(|s| self.true_pose(SourceId(s), time))
+            .map(|s| self.true_pose(SourceId(s as u32), time))
             .collect();
         let poses_f32: Vec<(Vec3, Mat3)> = poses.iter().map(to_f32).collect();
         let casters: Vec<Caster> = self
@@ -412,9 +412,9 @@ impl Simulator {
             .into_iter()
             .enumerate()
             .map(|(s, cloud)| SimScan {
-                source: SourceId(s),
+                source: SourceId(s as u32),
                 cloud,
-                pose: self.noisy_pose(SourceId(s), k),
+                pose: self.noisy_pose(SourceId(s as u32), k),
                 true_pose: poses[s],
             })
             .collect();

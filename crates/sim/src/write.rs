@@ -99,7 +99,7 @@ pub fn write_recording(sim: &Simulator, dir: impl AsRef<Path>) -> Result<WriteSu
             );
         }
         for scan in &f.scans {
-            writers[scan.source.0].write_scan(&scan.cloud, &scan.pose, f.time)?;
+            writers[scan.source.0 as usize].write_scan(&scan.cloud, &scan.pose, f.time)?;
             summary.points += scan.cloud.len() as u64;
             summary.bytes += scan.cloud.len() as u64 * 20;
             summary.scans += 1;

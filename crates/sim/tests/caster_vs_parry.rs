@@ -19,7 +19,7 @@ fn fast_caster_matches_parry_on_random_rays() {
         let prims = sim.primitives_at(t);
         let parry = ParryScene::new(&prims);
         for s in 0..sim.sources().len() {
-            let pose = sim.true_pose(SourceId(s), t);
+            let pose = sim.true_pose(SourceId(s as u32), t);
             let o = pose.translation.vector;
             let origin = Vec3::new(o.x as f32, o.y as f32, o.z as f32);
             // A sensor yawed at random (culling works in the sensor frame).

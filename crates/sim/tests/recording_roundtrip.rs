@@ -31,7 +31,7 @@ fn written_recording_reads_back_to_the_same_frames() {
             returns: r.returns,
         }));
         for scan in &f.scans {
-            let info = &infos[scan.source.0];
+            let info = &infos[scan.source.0 as usize];
             let src = rec.source(&info.name).unwrap();
             assert_eq!(src.info(), info);
             let c = src.read_scan(k).unwrap();

@@ -17,7 +17,7 @@ fn counted(f: &SimFrame) -> BTreeMap<(u32, usize), u32> {
     for s in &f.scans {
         for &i in &s.cloud.instance {
             if i != 0 {
-                *m.entry((i as u32, s.source.0)).or_insert(0) += 1;
+                *m.entry((i as u32, s.source.0 as usize)).or_insert(0) += 1;
             }
         }
     }

@@ -77,7 +77,7 @@ fn every_scenario_file_is_valid_overlap_free_and_simulates() {
             let f = sim.simulate_frame(k);
             assert_eq!(f.scans.len(), sources, "{name} frame {k}");
             for (s, scan) in f.scans.iter().enumerate() {
-                assert_eq!(scan.source.0, s);
+                assert_eq!(scan.source.0 as usize, s);
                 assert!(scan.cloud.len() > 500, "{name} frame {k} source {s}");
             }
             assert!(!f.truth.returns.is_empty(), "{name} frame {k}");
