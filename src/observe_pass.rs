@@ -37,7 +37,6 @@ pub struct SkippedFrame {
 /// When the run streams to disk (`stream_to_disk`), the frames kept in
 /// memory hold `fused` with an empty grid and no `evidence`: both are in the
 /// spill, and the passes read them back whole.
-#[derive(Clone)]
 pub struct FrameObservation {
     /// Sources fused with [`HitPriority`]: what the map and final grids read.
     pub fused: FusedObservation,

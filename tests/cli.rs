@@ -44,6 +44,11 @@ fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&ok(dir, &a)).unwrap()
 }
 
+/// The `metrics.json` a run wrote into `out`.
+fn metrics(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap()
+}
+
 fn num(v: &serde_json::Value, path: &str) -> f64 {
     v.pointer(path)
         .and_then(|x| x.as_f64())
@@ -236,9 +241,7 @@ fn convert_then_run_on_real_data() {
         );
         assert!(out.contains("outputs in"), "{out}");
         assert!(res.join("tracks.csv").is_file());
-        let m: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(res.join("metrics.json")).unwrap())
-                .unwrap();
+        let m = metrics(&res);
         if format == "av2" {
             // The log has no calibration file: the converter's assumption
             // reaches the run's warnings through source.toml's notes.
@@ -348,8 +351,7 @@ fn short_runs_and_pose_jumps_are_warned_about() {
         "{out}"
     );
     assert!(out.contains("pose jumps"), "{out}");
-    let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("o/metrics.json")).unwrap()).unwrap();
+    let m = metrics(&d.join("o"));
     let w = m["warnings"].as_array().unwrap();
     assert!(
         w.iter().any(|x| x.as_str().unwrap().contains("pose jumps")),
@@ -407,8 +409,7 @@ fn broken_recordings_are_warned_about() {
     std::fs::write(&info, text).unwrap();
 
     let out = ok(d, &["run", "s", "--out", "o"]);
-    let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("o/metrics.json")).unwrap()).unwrap();
+    let m = metrics(&d.join("o"));
     let w: Vec<&str> = m["warnings"]
         .as_array()
         .unwrap()

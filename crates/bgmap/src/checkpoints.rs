@@ -23,8 +23,11 @@ pub(crate) enum Checkpoints {
     Disk { dir: PathBuf, count: usize },
 }
 
-fn io(path: &Path, e: std::io::Error) -> BgmapError {
-    BgmapError::Source(format!("{}: {e}", path.display()).into())
+fn io(path: &Path, source: std::io::Error) -> BgmapError {
+    BgmapError::Checkpoint {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 impl Checkpoints {

@@ -35,28 +35,21 @@ pub enum BgmapError {
     /// The caller's observation source failed (reading a file, decoding, ...).
     #[error("observation source failed")]
     Source(#[source] Box<dyn std::error::Error + Send + Sync>),
-}
-
-/// Walks `e`'s `source()` chain and fails if a message repeats the text of
-/// its cause (so a report printing every cause shows each once).
-#[cfg(test)]
-pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
-    let mut msg = e.to_string();
-    let mut cause = e.source();
-    let mut depth = 0;
-    while let Some(c) = cause {
-        let text = c.to_string();
-        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
-        msg = text;
-        cause = c.source();
-        depth += 1;
-    }
-    assert!(depth < 16, "cause chain too deep");
+    /// Forward + backward smoothing could not write or read back one of its
+    /// spilled checkpoints ([`crate::filter_sequence_spilled`]).
+    #[error("{}: smoothing checkpoint I/O", path.display())]
+    Checkpoint {
+        /// The checkpoint file or folder.
+        path: std::path::PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cogrid_dst_core::testing::assert_each_cause_once;
 
     #[test]
     fn each_cause_is_printed_once() {
@@ -69,6 +62,10 @@ mod tests {
             BgmapError::from(MassError::TotalConflict),
             BgmapError::from(GridError::from(MassError::TotalConflict)),
             BgmapError::Source(Box::new(std::io::Error::other("unplugged"))),
+            BgmapError::Checkpoint {
+                path: "spill/b000001.bin".into(),
+                source: std::io::Error::other("disk full"),
+            },
         ] {
             assert_each_cause_once(&e);
         }

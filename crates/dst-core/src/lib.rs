@@ -15,7 +15,8 @@
 //!   implicability; [`pignistic()`], [`discount()`], [`condition()`] and
 //!   [`decision`] the rest;
 //! - with the feature `proptest`, `strategies` gives proptest strategies and
-//!   `Arbitrary` impls for these types (and the tolerance of each law).
+//!   `Arbitrary` impls for these types (and the tolerance of each law), and
+//!   `testing` the checks the crates' test suites share.
 //!
 //! Occupancy seen on passable space is a dynamic object, O ∩ P = D:
 //!
@@ -53,6 +54,8 @@ pub mod rules;
 mod sparse;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+#[cfg(feature = "proptest")]
+pub mod testing;
 pub mod transforms;
 
 pub use conditioning::{condition, condition_unnormalised};

@@ -91,26 +91,10 @@ impl GridError {
     }
 }
 
-/// Walks `e`'s `source()` chain and fails if a message repeats the text of
-/// its cause (so a report printing every cause shows each once).
-#[cfg(test)]
-pub(crate) fn assert_each_cause_once(e: &dyn std::error::Error) {
-    let mut msg = e.to_string();
-    let mut cause = e.source();
-    let mut depth = 0;
-    while let Some(c) = cause {
-        let text = c.to_string();
-        assert!(!msg.contains(&text), "{msg:?} repeats its cause {text:?}");
-        msg = text;
-        cause = c.source();
-        depth += 1;
-    }
-    assert!(depth < 16, "cause chain too deep");
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cogrid_dst_core::testing::assert_each_cause_once;
 
     #[test]
     fn each_cause_is_printed_once() {

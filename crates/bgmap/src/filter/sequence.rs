@@ -110,8 +110,8 @@ pub const SPILLED_BLOCK_MAX: usize = 16;
 ///
 /// # Errors
 ///
-/// As [`filter_sequence`], and [`BgmapError::Source`] when a checkpoint
-/// cannot be written or read back (the message names the file).
+/// As [`filter_sequence`], and [`BgmapError::Checkpoint`] when a checkpoint
+/// cannot be written or read back (it names the file).
 pub fn filter_sequence_spilled<O, F, E, X>(
     geometry: GridGeometry,
     params: &FilterParams,
