@@ -32,6 +32,8 @@ enum Prepared {
         s: f32,
         half: Vec3,
     },
+    /// Tilted box: origin in the box frame, world → box rotation, half extents.
+    TiltedBox { lo: Vec3, rt: Mat3, half: Vec3 },
     /// Vertical cylinder: origin relative to the axis, squared radius, z range relative to the origin.
     Cylinder {
         px: f32,
@@ -57,6 +59,18 @@ impl Prepared {
                 let (s, c) = heading.sin_cos();
                 let lo = to_box_frame(o - center, c, s);
                 Prepared::Box { lo, c, s, half }
+            }
+            Shape::TiltedBox {
+                center,
+                half,
+                rotation,
+            } => {
+                let rt = rotation.transpose();
+                Prepared::TiltedBox {
+                    lo: rt * (o - center),
+                    rt,
+                    half,
+                }
             }
             Shape::Cylinder {
                 x,
@@ -88,6 +102,7 @@ impl Prepared {
     fn entry(&self, d: Vec3) -> Option<f32> {
         match *self {
             Prepared::Box { lo, c, s, half } => slab(lo, to_box_frame(d, c, s), half),
+            Prepared::TiltedBox { lo, rt, half } => slab(lo, rt * d, half),
             Prepared::Cylinder { px, py, r2, z0, z1 } => cylinder_entry(px, py, r2, z0, z1, d),
             Prepared::Sphere { p, r2 } => sphere_entry(p, r2, d),
             Prepared::Never => None,
@@ -105,6 +120,14 @@ fn near_distance(shape: &Shape, o: Vec3) -> f32 {
         } => {
             let (s, c) = heading.sin_cos();
             let l = to_box_frame(o - center, c, s);
+            (l.abs() - half).max(Vec3::ZERO).length()
+        }
+        Shape::TiltedBox {
+            center,
+            half,
+            rotation,
+        } => {
+            let l = rotation.transpose() * (o - center);
             (l.abs() - half).max(Vec3::ZERO).length()
         }
         Shape::Cylinder {

@@ -34,6 +34,19 @@ pub fn parry_shape(s: &Shape) -> (Isometry3<f32>, SharedShape) {
             ),
             SharedShape::cuboid(half.x, half.y, half.z),
         ),
+        Shape::TiltedBox {
+            center,
+            half,
+            rotation,
+        } => (
+            Isometry3::from_parts(
+                Translation3::new(center.x, center.y, center.z),
+                UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+                    nalgebra::Matrix3::from_column_slice(&rotation.to_cols_array()),
+                )),
+            ),
+            SharedShape::cuboid(half.x, half.y, half.z),
+        ),
         Shape::Cylinder {
             x,
             y,

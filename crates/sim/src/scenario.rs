@@ -75,6 +75,21 @@ impl Ground {
     pub fn height(&self, x: f64, y: f64) -> f64 {
         self.slope_x * x + self.slope_y * y
     }
+
+    /// Orientation (body → ENU) of a vehicle of `heading` (rad from +x)
+    /// standing on the plane: pitch and roll follow the ground, so the body's
+    /// z axis is (nearly) the ground normal. Level ground: the yaw alone.
+    pub fn body_rotation(&self, heading: f64) -> nalgebra::UnitQuaternion<f64> {
+        let (sh, ch) = heading.sin_cos();
+        let fwd = self.slope_x * ch + self.slope_y * sh;
+        let left = -self.slope_x * sh + self.slope_y * ch;
+        nalgebra::UnitQuaternion::from_euler_angles(left.atan(), -fwd.atan(), heading)
+    }
+
+    /// `true` if the plane is level.
+    pub fn is_level(&self) -> bool {
+        self.slope_x == 0.0 && self.slope_y == 0.0
+    }
 }
 
 /// Noise of the sensors and of the GNSS/INS poses (one standard deviation).

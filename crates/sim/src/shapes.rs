@@ -1,10 +1,10 @@
-//! Scene primitives (yawed boxes, vertical cylinders, spheres) and their exact
+//! Scene primitives (yawed and tilted boxes, vertical cylinders, spheres) and their exact
 //! ray intersections, in f32 world coordinates (ENU metres).
 //!
 //! Every primitive carries its SemanticKITTI class and instance id, so a hit
 //! gives the point's labels directly.
 
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 
 /// The geometry of a primitive.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,6 +17,16 @@ pub enum Shape {
         half: Vec3,
         /// Heading of the length axis (rad from +x).
         heading: f32,
+    },
+    /// A box of any orientation: road users and parked cars on sloped
+    /// ground, pitched and rolled with it.
+    TiltedBox {
+        /// Centre (m).
+        center: Vec3,
+        /// Half extents along the box's length, width and height axes (m).
+        half: Vec3,
+        /// Box axes → ENU: the columns are the length, width and height axes.
+        rotation: Mat3,
     },
     /// A vertical cylinder from `z0` to `z1`.
     Cylinder {
@@ -55,7 +65,9 @@ impl Shape {
     /// Bounding sphere (centre, radius).
     pub fn bounding_sphere(&self) -> (Vec3, f32) {
         match *self {
-            Shape::Box { center, half, .. } => (center, half.length()),
+            Shape::Box { center, half, .. } | Shape::TiltedBox { center, half, .. } => {
+                (center, half.length())
+            }
             Shape::Cylinder {
                 x,
                 y,
@@ -84,6 +96,14 @@ impl Shape {
                 let (s, c) = heading.sin_cos();
                 slab(to_box_frame(o - center, c, s), to_box_frame(d, c, s), half)
             }
+            Shape::TiltedBox {
+                center,
+                half,
+                rotation,
+            } => {
+                let rt = rotation.transpose();
+                slab(rt * (o - center), rt * d, half)
+            }
             Shape::Cylinder {
                 x,
                 y,
@@ -101,6 +121,33 @@ impl Shape {
         }
     }
 
+    /// The footprint of a box seen from above: centre (x, y), heading of its
+    /// length axis and half length and width along the ground (m); `None` for
+    /// the other shapes.
+    pub fn box_footprint(&self) -> Option<([f32; 2], f32, f32, f32)> {
+        match *self {
+            Shape::Box {
+                center,
+                half,
+                heading,
+            } => Some(([center.x, center.y], heading, half.x, half.y)),
+            Shape::TiltedBox {
+                center,
+                half,
+                rotation,
+            } => {
+                let (ax, ay) = (rotation.x_axis, rotation.y_axis);
+                Some((
+                    [center.x, center.y],
+                    ax.y.atan2(ax.x),
+                    half.x * ax.truncate().length(),
+                    half.y * ay.truncate().length(),
+                ))
+            }
+            _ => None,
+        }
+    }
+
     /// `true` if the point is inside or on the shape.
     pub fn contains(&self, p: Vec3) -> bool {
         match *self {
@@ -111,6 +158,14 @@ impl Shape {
             } => {
                 let (s, c) = heading.sin_cos();
                 let l = to_box_frame(p - center, c, s);
+                l.x.abs() <= half.x && l.y.abs() <= half.y && l.z.abs() <= half.z
+            }
+            Shape::TiltedBox {
+                center,
+                half,
+                rotation,
+            } => {
+                let l = rotation.transpose() * (p - center);
                 l.x.abs() <= half.x && l.y.abs() <= half.y && l.z.abs() <= half.z
             }
             Shape::Cylinder {

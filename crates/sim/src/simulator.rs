@@ -218,13 +218,10 @@ impl Simulator {
                     .state_at(t.max(u.plan.start_time()))
                     .expect("equipped vehicles stay at their end");
                 let g = self.scenario.ground;
-                let (sh, ch) = s.heading.sin_cos();
                 // Pitch and roll follow the ground plane.
-                let fwd = g.slope_x * ch + g.slope_y * sh;
-                let left = -g.slope_x * sh + g.slope_y * ch;
                 let body = Isometry3::from_parts(
                     Translation3::new(s.x, s.y, g.height(s.x, s.y)),
-                    UnitQuaternion::from_euler_angles(left.atan(), -fwd.atan(), s.heading),
+                    g.body_rotation(s.heading),
                 );
                 body * Translation3::new(mount[0], mount[1], mount[2])
             }

@@ -224,20 +224,19 @@ impl World {
         };
         for p in &self.statics {
             match p.shape {
-                Shape::Box {
-                    center,
-                    half,
-                    heading,
-                } => paint(
-                    &Footprint::Rect {
-                        cx: center.x as f64,
-                        cy: center.y as f64,
-                        heading: heading as f64,
-                        hl: half.x as f64,
-                        hw: half.y as f64,
-                    },
-                    code::IMMOVABLE,
-                ),
+                Shape::Box { .. } | Shape::TiltedBox { .. } => {
+                    let ([cx, cy], heading, hl, hw) = p.shape.box_footprint().unwrap();
+                    paint(
+                        &Footprint::Rect {
+                            cx: cx as f64,
+                            cy: cy as f64,
+                            heading: heading as f64,
+                            hl: hl as f64,
+                            hw: hw as f64,
+                        },
+                        code::IMMOVABLE,
+                    )
+                }
                 Shape::Cylinder { x, y, radius, .. } => paint(
                     &Footprint::Disc {
                         cx: x as f64,

@@ -213,10 +213,27 @@ impl World {
         let base = g.height(x, y);
         // A small clearance keeps the box off the ground plane.
         let (z0, z1) = (base + 0.02, base + h);
-        Shape::Box {
-            center: Vec3::new(x as f32, y as f32, (0.5 * (z0 + z1)) as f32),
-            half: Vec3::new((l / 2.0) as f32, (w / 2.0) as f32, (0.5 * (z1 - z0)) as f32),
-            heading: heading as f32,
+        let half = Vec3::new((l / 2.0) as f32, (w / 2.0) as f32, (0.5 * (z1 - z0)) as f32);
+        if g.is_level() {
+            return Shape::Box {
+                center: Vec3::new(x as f32, y as f32, (0.5 * (z0 + z1)) as f32),
+                half,
+                heading: heading as f32,
+            };
+        }
+        // On a slope the box is pitched and rolled with the ground, as the
+        // equipped vehicles' bodies are (`Ground::body_rotation`): its base
+        // stays 0.02 m above the road along its whole length, above the
+        // point (x, y) where its wheels stand.
+        let r = g.body_rotation(heading).to_rotation_matrix();
+        let m = r.matrix();
+        let up = nalgebra::Vector3::new(0.0, 0.0, 0.02 + half.z as f64);
+        let c = nalgebra::Vector3::new(x, y, base) + r * up;
+        let col = |j: usize| Vec3::new(m[(0, j)] as f32, m[(1, j)] as f32, m[(2, j)] as f32);
+        Shape::TiltedBox {
+            center: Vec3::new(c.x as f32, c.y as f32, c.z as f32),
+            half,
+            rotation: glam::Mat3::from_cols(col(0), col(1), col(2)),
         }
     }
 
@@ -248,5 +265,53 @@ impl World {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::Shape;
+
+    /// On a slope a parked car's box is pitched and rolled with the ground:
+    /// every corner of its base stands 0.02 m above the road (no wedge of
+    /// gap under one end for rays to pass through, no end buried), and its
+    /// footprint stays centred where the scenario puts the car.
+    #[test]
+    fn parked_cars_stand_on_sloped_ground() {
+        let mut s = Scenario::default();
+        s.ground.slope_x = 0.12;
+        s.ground.slope_y = -0.03;
+        let w = World::new(&s).unwrap();
+        let g = s.ground;
+        let boxes = w.dynamic_at(0.0);
+        assert!(!boxes.is_empty());
+        for p in boxes {
+            let Shape::TiltedBox {
+                center,
+                half,
+                rotation,
+            } = p.shape
+            else {
+                panic!("a road user or parked car on a slope is a tilted box");
+            };
+            for (u, v) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                let c = center + rotation * (half * glam::Vec3::new(u, v, -1.0));
+                let gap = c.z as f64 - g.height(c.x as f64, c.y as f64);
+                assert!(
+                    (gap - 0.02).abs() < 1e-3,
+                    "base corner {c} is {gap:.3} m above the ground"
+                );
+            }
+            let ([x, y], _, _, _) = p.shape.box_footprint().unwrap();
+            let base = center - rotation * glam::Vec3::new(0.0, 0.0, half.z);
+            assert!((base.x - x).abs() < 0.2 && (base.y - y).abs() < 0.2);
+        }
+        // Level ground keeps the yawed box.
+        let w = World::new(&Scenario::default()).unwrap();
+        assert!(w
+            .dynamic_at(0.0)
+            .iter()
+            .all(|p| matches!(p.shape, Shape::Box { .. })));
     }
 }

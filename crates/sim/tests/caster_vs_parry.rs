@@ -1,5 +1,6 @@
 //! The fast column caster against parry3d: same hits on random rays of the
-//! default scene, and the same scans when a whole frame is cast both ways.
+//! default scene, level and on a slope (road users and parked cars then
+//! tilted boxes), and the same scans when a whole frame is cast both ways.
 
 mod common;
 
@@ -11,7 +12,18 @@ use rand::{Rng, SeedableRng};
 
 #[test]
 fn fast_caster_matches_parry_on_random_rays() {
-    let sc = common::short_default(500, 360);
+    rays_agree((0.0, 0.0));
+}
+
+#[test]
+fn fast_caster_matches_parry_on_random_rays_on_a_slope() {
+    rays_agree((0.12, -0.03));
+}
+
+fn rays_agree(slope: (f32, f32)) {
+    let mut sc = common::short_default(500, 360);
+    sc.ground.slope_x = slope.0 as f64;
+    sc.ground.slope_y = slope.1 as f64;
     let sim = Simulator::new(&sc).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
     let (mut hits, mut prim_hits, mut total, mut tight, mut mismatches) = (0, 0, 0, 0, 0);
@@ -28,7 +40,7 @@ fn fast_caster_matches_parry_on_random_rays() {
             let steps = 720;
             let max = 150.0;
             let exclude = if s < 3 { s as u16 + 1 } else { 0 };
-            let fast = ColumnCaster::new(&prims, origin, rot, steps, max, (0.0, 0.0), exclude);
+            let fast = ColumnCaster::new(&prims, origin, rot, steps, max, slope, exclude);
             for _ in 0..4000 {
                 let col = rng.gen_range(0..steps);
                 let el: f32 = rng.gen_range(-0.45..0.3);
@@ -36,7 +48,7 @@ fn fast_caster_matches_parry_on_random_rays() {
                 let ds = Vec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
                 let d = fast.world_dir(ds);
                 let a = fast.cast(col, el, d);
-                let g = parry_ground(origin, d, (0.0, 0.0), max);
+                let g = parry_ground(origin, d, slope, max);
                 let p = parry.cast(origin, d, g.unwrap_or(max), exclude);
                 let b = match (g, p) {
                     (_, Some((t, i))) => Some((t, Hit::Primitive(i))),
@@ -78,7 +90,17 @@ fn fast_caster_matches_parry_on_random_rays() {
 
 #[test]
 fn whole_frame_is_the_same_with_either_backend() {
+    frames_agree(0.0);
+}
+
+#[test]
+fn whole_frame_is_the_same_with_either_backend_on_a_slope() {
+    frames_agree(0.12);
+}
+
+fn frames_agree(slope_x: f64) {
     let mut sc = common::short_default(500, 180);
+    sc.ground.slope_x = slope_x;
     let fast = Simulator::new(&sc).unwrap().simulate_frame(123);
     sc.sensing.backend = Backend::Parry;
     let parry = Simulator::new(&sc).unwrap().simulate_frame(123);

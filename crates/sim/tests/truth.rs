@@ -198,11 +198,10 @@ fn default_scenario_is_paper_like_and_collision_free() {
         let ids: std::collections::BTreeSet<u32> = users.iter().map(|b| b.id).collect();
         for (n, p) in prims.iter().enumerate() {
             let fp = match p.shape {
-                Shape::Box {
-                    center,
-                    half,
-                    heading,
-                } => footprint(center.x, center.y, heading, half.x, half.y),
+                Shape::Box { .. } | Shape::TiltedBox { .. } => {
+                    let ([x, y], heading, hl, hw) = p.shape.box_footprint().unwrap();
+                    footprint(x, y, heading, hl, hw)
+                }
                 Shape::Cylinder { x, y, radius, .. } => footprint(x, y, 0.0, radius, radius),
                 Shape::Sphere { .. } => continue,
             };

@@ -104,7 +104,151 @@ pub(crate) fn densest_level(z: impl Iterator<Item = f32>, hist: &mut Vec<u32>) -
 /// near-field cell): starts level at `seed_c` (or the densest level), then
 /// re-fits to the samples within a shrinking height band. A tilt above
 /// `max_tilt_deg` is rejected in favour of the level plane.
+///
+/// A second candidate comes from planes through sample triples (see
+/// [`sampled_candidate`]); the candidate with the better [`support`] wins, the
+/// level-seeded one on ties. The level seed alone fails where the ground is
+/// tilted against the sensor and something flat and dense sits in the near
+/// field: a level sensor on a pole above a sloped street with cars passing
+/// below it, whose roofs are then the densest level.
 pub(crate) fn fit_near_field(
+    samples: &[[f32; 3]],
+    seed_c: Option<f32>,
+    radius: f32,
+    max_tilt_deg: f32,
+    hist: &mut Vec<u32>,
+) -> Option<GroundPlane> {
+    let seeded = fit_from_level(samples, seed_c, radius, max_tilt_deg, hist)?;
+    let Some(sampled) = sampled_candidate(samples, radius, max_tilt_deg) else {
+        return Some(seeded);
+    };
+    let sampled = refine(
+        samples,
+        sampled,
+        &[(radius, 0.4), (radius, 0.25), (radius, 0.15)],
+    );
+    if sampled.tilt_deg() <= max_tilt_deg
+        && support(samples, &sampled, radius) > support(samples, &seeded, radius)
+    {
+        Some(sampled)
+    } else {
+        Some(seeded)
+    }
+}
+
+/// Half-width (m) of the band around a plane whose samples support it.
+const SUPPORT_BAND: f32 = 0.15;
+/// Depth (m) below a plane beyond which a sample contradicts it.
+const BELOW_BAND: f32 = 0.3;
+/// Plane hypotheses tried by [`sampled_candidate`].
+const HYPOTHESES: usize = 96;
+
+/// How well `plane` explains the near-field lowest returns within `radius`:
+/// samples within [`SUPPORT_BAND`] of it, less twice the samples more than
+/// [`BELOW_BAND`] below it. The lowest return of a cell lies on or above the
+/// ground (below it only by noise or a reflection), so a plane with many
+/// samples under it, such as the roofs of cars, is not the ground.
+pub(crate) fn support(samples: &[[f32; 3]], plane: &GroundPlane, radius: f32) -> i64 {
+    let r2 = radius * radius;
+    let mut score = 0i64;
+    for s in samples.iter().filter(|s| s[0] * s[0] + s[1] * s[1] <= r2) {
+        let d = s[2] - plane.z(s[0], s[1]);
+        if d.abs() <= SUPPORT_BAND {
+            score += 1;
+        } else if d < -BELOW_BAND {
+            score -= 2;
+        }
+    }
+    score
+}
+
+/// The best-supported plane through triples of samples within `radius`
+/// (deterministic: the triples come from a fixed-seed generator), or `None`
+/// with fewer than 8 samples or no plane within `max_tilt_deg`.
+pub(crate) fn sampled_candidate(
+    samples: &[[f32; 3]],
+    radius: f32,
+    max_tilt_deg: f32,
+) -> Option<GroundPlane> {
+    let r2 = radius * radius;
+    let near: Vec<[f32; 3]> = samples
+        .iter()
+        .copied()
+        .filter(|s| s[0] * s[0] + s[1] * s[1] <= r2)
+        .collect();
+    if near.len() < 8 {
+        return None;
+    }
+    let max_tan = max_tilt_deg.to_radians().tan();
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = |n: usize| {
+        // xorshift64*: fixed seed, so a scan always gives the same plane.
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 33) as usize % n
+    };
+    let mut best: Option<(i64, GroundPlane)> = None;
+    for _ in 0..HYPOTHESES {
+        let (p, q, r) = (
+            near[next(near.len())],
+            near[next(near.len())],
+            near[next(near.len())],
+        );
+        let Some(plane) = through(p, q, r) else {
+            continue;
+        };
+        if (plane.a * plane.a + plane.b * plane.b).sqrt() > max_tan {
+            continue;
+        }
+        let sc = support(&near, &plane, radius);
+        if best.is_none_or(|(b, _)| sc > b) {
+            best = Some((sc, plane));
+        }
+    }
+    best.map(|(_, p)| p)
+}
+
+/// The plane through three points, or `None` if they are (nearly) collinear
+/// or the plane is (nearly) vertical.
+fn through(p: [f32; 3], q: [f32; 3], r: [f32; 3]) -> Option<GroundPlane> {
+    let (u, v) = (
+        [q[0] - p[0], q[1] - p[1], q[2] - p[2]],
+        [r[0] - p[0], r[1] - p[1], r[2] - p[2]],
+    );
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    // |n_z| is twice the triangle's area seen from above: at least 1 m².
+    if n[2].abs() < 2.0 {
+        return None;
+    }
+    let (a, b) = (-n[0] / n[2], -n[1] / n[2]);
+    Some(GroundPlane {
+        a,
+        b,
+        c: p[2] - a * p[0] - b * p[1],
+    })
+}
+
+/// Least-squares re-fits of `plane` to the samples within each `(radius, band)`.
+fn refine(samples: &[[f32; 3]], mut plane: GroundPlane, passes: &[(f32, f32)]) -> GroundPlane {
+    for &(rad, tol) in passes {
+        let cur = plane;
+        let r2 = rad * rad;
+        if let Some((p, _)) = lsq(samples, |s| {
+            s[0] * s[0] + s[1] * s[1] <= r2 && (s[2] - cur.z(s[0], s[1])).abs() <= tol
+        }) {
+            plane = p;
+        }
+    }
+    plane
+}
+
+/// The level-seeded fit of [`fit_near_field`].
+fn fit_from_level(
     samples: &[[f32; 3]],
     seed_c: Option<f32>,
     radius: f32,
@@ -116,22 +260,12 @@ pub(crate) fn fit_near_field(
         None => densest_level(samples.iter().map(|p| p[2]), hist)?,
     };
     let level = GroundPlane::level(c0);
-    let mut plane = level;
     let r_in = (0.5 * radius).max(4.0);
-    for (rad, tol) in [
-        (r_in, 0.6f32),
-        (radius, 0.4),
-        (radius, 0.25),
-        (radius, 0.15),
-    ] {
-        let cur = plane;
-        let r2 = rad * rad;
-        if let Some((p, _)) = lsq(samples, |s| {
-            s[0] * s[0] + s[1] * s[1] <= r2 && (s[2] - cur.z(s[0], s[1])).abs() <= tol
-        }) {
-            plane = p;
-        }
-    }
+    let plane = refine(
+        samples,
+        level,
+        &[(r_in, 0.6), (radius, 0.4), (radius, 0.25), (radius, 0.15)],
+    );
     if plane.tilt_deg() > max_tilt_deg {
         // Keep the level plane, refined in height only.
         let inl: Vec<f32> = samples
