@@ -1,8 +1,13 @@
 //! Point-payload throughput of the recording readers, in bytes of point
 //! payload per second: KITTI `.bin` (the file: 16 bytes a point), the AV2
-//! feather sweep (the file), and ROS 2 bags (the PointCloud2 `data` of every
-//! scan, 32 bytes a point, read through the whole bag: MCAP records, chunk
-//! CRCs and decompression, CDR, field decoding), uncompressed and zstd.
+//! feather sweep (the file as stored, lz4-compressed Arrow IPC, read to a
+//! cloud: float16 x, y, z, intensity, laser_number, offset_ns), and ROS 2
+//! bags (the PointCloud2 `data` of every scan as decompressed, 32 bytes a
+//! point, read through the whole bag: MCAP records, chunk CRCs and
+//! decompression, CDR, field decoding), uncompressed and zstd.
+//!
+//! Criterion prints MiB/s (2²⁰ bytes); the target of issue 16, 500 MB/s
+//! (10⁶ bytes), is 476.8 MiB/s.
 //!
 //! The full-size bags come from `scripts/make_mcap_fixtures.sh`
 //! (`target/mcap-fixtures/`); without them the repository's small bag is used.

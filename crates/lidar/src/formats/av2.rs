@@ -25,6 +25,7 @@ use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use nalgebra::{Isometry3, Translation3};
 
+use super::av2_sweep::Columns;
 use super::checks::{check_poses_and_times, CheckParams, RecordingWarning};
 use super::kitti::ReadReport;
 use super::poses::isometry_from_quaternion;
@@ -45,7 +46,7 @@ fn read_batches(path: &Path) -> Result<Vec<RecordBatch>, LidarError> {
 
 /// What a numeric column is read into: f64, or f32 for coordinates and
 /// intensities (half the memory; float16 and uint8 convert exactly either way).
-trait Num: Copy {
+pub(super) trait Num: Copy {
     fn from_f32(v: f32) -> Self;
     fn from_f64(v: f64) -> Self;
 }
@@ -70,7 +71,7 @@ impl Num for f32 {
 
 /// A numeric column over all batches; `None` if absent. Errors name the
 /// column and row of a null, or an unsupported type.
-fn column<T: Num>(
+pub(super) fn column<T: Num>(
     path: &Path,
     batches: &[RecordBatch],
     name: &str,
@@ -209,53 +210,41 @@ fn required(path: &Path, b: &[RecordBatch], name: &str) -> Result<Vec<f64>, Lida
 pub fn read_sweep(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), LidarError> {
     let path = path.as_ref();
     let b = read_batches(path)?;
-    let coord = |name: &str| {
-        column::<f32>(path, &b, name)?
-            .ok_or_else(|| LidarError::malformed(path, format!("no column `{name}`")))
-    };
-    let (x, y, z) = (coord("x")?, coord("y")?, coord("z")?);
-    let intensity = column::<f32>(path, &b, "intensity")?;
-    let ring = column::<f32>(path, &b, "laser_number")?;
-    let offset = column_f64(path, &b, "offset_ns")?;
-    if let Some(i) = ring
-        .iter()
-        .flatten()
-        .position(|r| !(0.0..=65535.0).contains(r))
-    {
-        return Err(LidarError::malformed(
-            path,
-            format!("row {i}: laser_number out of 0..=65535"),
-        ));
-    }
-    let n = x.len();
-    let mut c = PointCloud::default();
+    let Columns {
+        xyz,
+        intensity,
+        ring,
+        time,
+    } = super::av2_sweep::columns(path, &b)?;
+    let n = xyz.len();
     let mut report = ReadReport {
         points_in_file: n,
         non_finite_dropped: 0,
     };
-    let xyz: Vec<glam::Vec3> = (0..n).map(|i| glam::Vec3::new(x[i], y[i], z[i])).collect();
     if xyz.iter().all(|p| p.is_finite()) {
         // Every point kept (the usual case): the columns become the cloud's.
-        c.xyz = xyz;
-        c.intensity = intensity.unwrap_or_else(|| vec![0.0; n]);
-        c.ring = ring.map_or(Vec::new(), |r| r.into_iter().map(|v| v as u16).collect());
-        c.time = offset.map_or(Vec::new(), |o| {
-            o.into_iter().map(|v| (v * 1e-9) as f32).collect()
-        });
+        let c = PointCloud {
+            xyz,
+            intensity,
+            ring,
+            time,
+            ..PointCloud::default()
+        };
         return Ok((c, report));
     }
+    let mut c = PointCloud::default();
     for (i, &p) in xyz.iter().enumerate() {
         if !p.is_finite() {
             report.non_finite_dropped += 1;
             continue;
         }
         c.xyz.push(p);
-        c.intensity.push(intensity.as_ref().map_or(0.0, |v| v[i]));
-        if let Some(r) = &ring {
-            c.ring.push(r[i] as u16);
+        c.intensity.push(intensity[i]);
+        if let Some(&r) = ring.get(i) {
+            c.ring.push(r);
         }
-        if let Some(o) = &offset {
-            c.time.push((o[i] * 1e-9) as f32);
+        if let Some(&t) = time.get(i) {
+            c.time.push(t);
         }
     }
     Ok((c, report))

@@ -2,6 +2,8 @@
 
 #[cfg(feature = "av2")]
 pub mod av2;
+#[cfg(feature = "av2")]
+mod av2_sweep;
 pub mod calib;
 pub mod checks;
 pub mod kitti;

@@ -50,6 +50,7 @@
 //! and counted; `is_bigendian`, `point_step` and `row_step` padding are honoured.
 
 mod cdr;
+mod chunks;
 mod navsat;
 mod odometry;
 mod pointcloud2;
@@ -66,6 +67,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 pub use navsat::EnuOrigin;
 
 use self::cdr::{Cdr, CdrError};
+use self::chunks::Chunk;
 use self::pointcloud2::Layout;
 use self::tf::{TfGraph, TfSamples, Transform};
 use super::checks::{check_poses_and_times, CheckParams, RecordingWarning};
@@ -198,11 +200,13 @@ struct Msg<'a> {
     data: &'a [u8],
 }
 
-/// Reads an MCAP file front to back, one record at a time.
+/// Reads an MCAP file front to back, one record at a time; chunks are
+/// decompressed here ([`chunks::Chunk`]), not by the `mcap` crate.
 struct Stream {
     path: PathBuf,
     file: std::fs::File,
     reader: LinearReader,
+    chunk: Chunk,
     schemas: HashMap<u16, String>,
     channels: HashMap<u16, ChannelInfo>,
     consumed: u64,
@@ -215,8 +219,9 @@ impl Stream {
             path: path.to_path_buf(),
             file,
             reader: LinearReader::new_with_options(
-                LinearReaderOptions::default().with_validate_chunk_crcs(true),
+                LinearReaderOptions::default().with_emit_chunks(true),
             ),
+            chunk: Chunk::new(),
             schemas: HashMap::new(),
             channels: HashMap::new(),
             consumed: 0,
@@ -228,15 +233,34 @@ impl Stream {
         &mut self,
         mut f: impl FnMut(&Msg<'_>) -> Result<R, String>,
     ) -> Option<Result<R, LidarError>> {
+        let malformed = |path: &Path, consumed: u64, what: String| {
+            LidarError::malformed(path, format!("at or before byte {consumed}: {what}"))
+        };
         loop {
+            // The records of the chunk read last, before reading on.
+            if let Some(r) = self.chunk.next_record() {
+                let r = r
+                    .map_err(|w| malformed(&self.path, self.consumed, w))
+                    .map(|(op, body)| {
+                        let mut records = Records {
+                            path: &self.path,
+                            consumed: self.consumed,
+                            schemas: &mut self.schemas,
+                            channels: &mut self.channels,
+                        };
+                        records.handle(op, body, &mut f)
+                    });
+                match r {
+                    Ok(None) => continue,
+                    Ok(Some(r)) => return Some(r),
+                    Err(e) => return Some(Err(e)),
+                }
+            }
             let event = match self.reader.next_event()? {
                 Ok(e) => e,
                 Err(e) => {
                     let what = format!("not a readable MCAP file: {e}");
-                    return Some(Err(LidarError::malformed(
-                        &self.path,
-                        format!("at or before byte {}: {what}", self.consumed),
-                    )));
+                    return Some(Err(malformed(&self.path, self.consumed, what)));
                 }
             };
             match event {
@@ -250,80 +274,107 @@ impl Stream {
                         Err(e) => return Some(Err(LidarError::io(&self.path, e))),
                     }
                 }
-                LinearReadEvent::Record { opcode, data } => {
-                    let record = match mcap::parse_record(opcode, data) {
-                        Ok(r) => r,
-                        Err(e) => {
-                            return Some(Err(LidarError::malformed(
-                                &self.path,
-                                format!("at or before byte {}: bad record: {e}", self.consumed),
-                            )))
-                        }
+                LinearReadEvent::Record { opcode, data } if opcode == mcap::records::op::CHUNK => {
+                    let loaded = match mcap::parse_record(opcode, data) {
+                        Ok(Record::Chunk { header, data }) => self.chunk.load(&header, &data),
+                        Ok(_) => Err("a chunk opcode without a chunk".into()),
+                        Err(e) => Err(format!("bad chunk: {e}")),
                     };
-                    match record {
-                        Record::Schema { header, .. } => {
-                            self.schemas.insert(header.id, header.name);
-                        }
-                        Record::Channel(c) => {
-                            let schema =
-                                self.schemas.get(&c.schema_id).cloned().unwrap_or_default();
-                            self.channels.entry(c.id).or_insert(ChannelInfo {
-                                topic: c.topic,
-                                schema,
-                                encoding: c.message_encoding,
-                                count: 0,
-                            });
-                        }
-                        Record::Message { header, data } => {
-                            let Some(ch) = self.channels.get_mut(&header.channel_id) else {
-                                return Some(Err(LidarError::malformed(
-                                    &self.path,
-                                    format!(
-                                        "at or before byte {}: message on unknown channel {}",
-                                        self.consumed, header.channel_id
-                                    ),
-                                )));
-                            };
-                            let index = ch.count;
-                            ch.count += 1;
-                            let known = [POINTCLOUD2, TF_MESSAGE, ODOMETRY, NAVSATFIX];
-                            if !known.contains(&ch.schema.as_str()) {
-                                continue;
-                            }
-                            if ch.encoding != "cdr" {
-                                let what = format!(
-                                    "{} message {index}: encoding `{}`, not cdr",
-                                    ch.topic, ch.encoding
-                                );
-                                return Some(Err(LidarError::malformed(
-                                    &self.path,
-                                    format!("at or before byte {}: {what}", self.consumed),
-                                )));
-                            }
-                            let m = Msg {
-                                topic: &ch.topic,
-                                schema: &ch.schema,
-                                log_time: header.log_time,
-                                data: &data,
-                            };
-                            let r = f(&m).map_err(|what| {
-                                format!(
-                                    "{} message {index} (log time {} ns): {what}",
-                                    m.topic, m.log_time
-                                )
-                            });
-                            return Some(r.map_err(|w| {
-                                LidarError::malformed(
-                                    &self.path,
-                                    format!("at or before byte {}: {w}", self.consumed),
-                                )
-                            }));
-                        }
-                        _ => {}
+                    if let Err(w) = loaded {
+                        return Some(Err(malformed(&self.path, self.consumed, w)));
+                    }
+                }
+                LinearReadEvent::Record { opcode, data } => {
+                    let mut records = Records {
+                        path: &self.path,
+                        consumed: self.consumed,
+                        schemas: &mut self.schemas,
+                        channels: &mut self.channels,
+                    };
+                    if let Some(r) = records.handle(opcode, data, &mut f) {
+                        return Some(r);
                     }
                 }
             }
         }
+    }
+}
+
+/// What a record updates (schemas, channels) or hands on (messages), wherever
+/// it was read from: the file or a chunk.
+struct Records<'s> {
+    path: &'s Path,
+    consumed: u64,
+    schemas: &'s mut HashMap<u16, String>,
+    channels: &'s mut HashMap<u16, ChannelInfo>,
+}
+
+impl Records<'_> {
+    /// A message of a known schema goes to `f`; `None` for every other record.
+    fn handle<R>(
+        &mut self,
+        opcode: u8,
+        data: &[u8],
+        f: &mut impl FnMut(&Msg<'_>) -> Result<R, String>,
+    ) -> Option<Result<R, LidarError>> {
+        let at = |what: String| {
+            LidarError::malformed(
+                self.path,
+                format!("at or before byte {}: {what}", self.consumed),
+            )
+        };
+        let record = match mcap::parse_record(opcode, data) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(at(format!("bad record: {e}")))),
+        };
+        match record {
+            Record::Schema { header, .. } => {
+                self.schemas.insert(header.id, header.name);
+            }
+            Record::Channel(c) => {
+                let schema = self.schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                self.channels.entry(c.id).or_insert(ChannelInfo {
+                    topic: c.topic,
+                    schema,
+                    encoding: c.message_encoding,
+                    count: 0,
+                });
+            }
+            Record::Message { header, data } => {
+                let Some(ch) = self.channels.get_mut(&header.channel_id) else {
+                    let what = format!("message on unknown channel {}", header.channel_id);
+                    return Some(Err(at(what)));
+                };
+                let index = ch.count;
+                ch.count += 1;
+                let known = [POINTCLOUD2, TF_MESSAGE, ODOMETRY, NAVSATFIX];
+                if !known.contains(&ch.schema.as_str()) {
+                    return None;
+                }
+                if ch.encoding != "cdr" {
+                    let what = format!(
+                        "{} message {index}: encoding `{}`, not cdr",
+                        ch.topic, ch.encoding
+                    );
+                    return Some(Err(at(what)));
+                }
+                let m = Msg {
+                    topic: &ch.topic,
+                    schema: &ch.schema,
+                    log_time: header.log_time,
+                    data: &data,
+                };
+                let r = f(&m).map_err(|what| {
+                    format!(
+                        "{} message {index} (log time {} ns): {what}",
+                        m.topic, m.log_time
+                    )
+                });
+                return Some(r.map_err(at));
+            }
+            _ => {}
+        }
+        None
     }
 }
 

@@ -17,9 +17,10 @@
 //! origin (no return, as Ouster drivers write them), are dropped with their
 //! other fields and counted. `is_bigendian` is honoured for every field.
 
+mod decode;
+
 use super::cdr::{Cdr, CdrError};
 use super::{read_header, Header};
-use crate::PointCloud;
 
 /// The numeric types of `sensor_msgs/msg/PointField`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -241,12 +242,23 @@ impl Layout {
         })
     }
 
-    /// Decodes the points of `data` (the message the layout was made from);
-    /// returns the cloud and the number of points dropped. `stamp_s` is the
-    /// message stamp (s), for absolute per-point times.
-    pub(crate) fn decode(&self, data: &[u8], stamp_s: f64) -> (PointCloud, usize) {
+    /// Points in the message (`width × height`).
+    pub(crate) fn points(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// `true` if points carry a time.
+    pub(crate) fn has_time(&self) -> bool {
+        self.time.is_some()
+    }
+}
+
+#[cfg(test)]
+impl Layout {
+    /// The per-point decoding [`Layout::decode`] replaced, kept as its reference.
+    pub(crate) fn decode_per_point(&self, data: &[u8], stamp_s: f64) -> (crate::PointCloud, usize) {
         let n = self.width * self.height;
-        let mut c = PointCloud::default();
+        let mut c = crate::PointCloud::default();
         c.xyz.reserve(n);
         c.intensity.reserve(n);
         if self.ring.is_some() {
@@ -296,23 +308,15 @@ impl Layout {
         }
         (c, dropped)
     }
-
-    /// Points in the message (`width × height`).
-    pub(crate) fn points(&self) -> usize {
-        self.width * self.height
-    }
-
-    /// `true` if points carry a time.
-    pub(crate) fn has_time(&self) -> bool {
-        self.time.is_some()
-    }
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn f32_le(p: &[u8], o: usize) -> f32 {
     f32::from_le_bytes([p[o], p[o + 1], p[o + 2], p[o + 3]])
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn get(p: &[u8], f: Field, big: bool) -> f64 {
     let o = f.offset;
