@@ -320,6 +320,66 @@ fn convert_mcap_then_run() {
     );
 }
 
+/// A bag's sensor model is guessed from its ring count, and the warning says
+/// so and how to choose; `--sensor NAME` chooses (no guess, no warning); an
+/// unknown name is refused with the names known.
+#[cfg(feature = "mcap")]
+#[test]
+fn convert_mcap_sensor_guessed_or_given() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let bag = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/crates/lidar/tests/data/mcap/velodyne_tf.mcap"
+    );
+    let sensor_of = |rec: &str| {
+        let toml = std::fs::read_dir(dir.join(rec))
+            .unwrap()
+            .map(|e| e.unwrap().path().join("source.toml"))
+            .find(|p| p.is_file())
+            .unwrap();
+        let text = std::fs::read_to_string(toml).unwrap();
+        let line = text.lines().find(|l| l.starts_with("sensor")).unwrap();
+        line.to_string()
+    };
+    let o = cogrid(dir, &["convert", "mcap", bag, "--out", "guessed"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("sensor model hdl64e guessed from the ring count")
+            && err.contains("rings 0..=63 (64 beams)")
+            && err.contains("--sensor NAME"),
+        "{err}"
+    );
+    assert_eq!(sensor_of("guessed"), r#"sensor = "hdl64e""#);
+    let o = cogrid(
+        dir,
+        &[
+            "convert", "mcap", bag, "--out", "given", "--sensor", "VLP32C",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(!err.contains("guessed"), "{err}");
+    assert_eq!(sensor_of("given"), r#"sensor = "vlp32c""#);
+    let err = failure(
+        dir,
+        &[
+            "convert",
+            "mcap",
+            bag,
+            "--out",
+            "x",
+            "--sensor",
+            "lidar9000",
+        ],
+    );
+    assert!(
+        err.contains("unknown sensor model `lidar9000`: not one of vlp16, vlp32c"),
+        "{err}"
+    );
+}
+
 /// A run shorter than t_f and a pose that jumps 1 km are warned about, on the
 /// console and in `metrics.json` `warnings[]`.
 #[test]

@@ -65,7 +65,9 @@ pub struct ConvertArgs {
     /// before a warning.
     #[arg(long, default_value_t = 0.05)]
     pub pose_tolerance: f64,
-    /// MCAP: the sensor model of the sources (default: from the ring count).
+    /// MCAP: the sensor model of the sources (vlp16, vlp32c, hdl32e, hdl64e,
+    /// vls128, os1_64, os1_128; default: guessed from the ring count, with a
+    /// warning).
     #[arg(long, value_parser = parse_model)]
     pub sensor: Option<cogrid_lidar::SensorModel>,
 }
@@ -77,14 +79,8 @@ fn parse_name(s: &str) -> Result<(String, String), String> {
     Ok((k.to_string(), v.to_string()))
 }
 
-fn parse_model(s: &str) -> Result<cogrid_lidar::SensorModel, String> {
-    cogrid_lidar::formats::recording::parse_sensor_model(s).ok_or_else(|| {
-        let names: Vec<String> = cogrid_lidar::SensorModel::ALL
-            .iter()
-            .map(|m| cogrid_lidar::formats::recording::sensor_model_name(*m))
-            .collect();
-        format!("`{s}`: not one of {}", names.join(", "))
-    })
+fn parse_model(s: &str) -> Result<cogrid_lidar::SensorModel, crate::convert::UnknownSensorModel> {
+    crate::convert::sensor_model(s)
 }
 
 /// Runs `cogrid convert`; prints what was written and every warning. A bag

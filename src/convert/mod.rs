@@ -14,8 +14,10 @@ use std::path::{Path, PathBuf};
 
 use cogrid_lidar::deskew::DeskewStats;
 use cogrid_lidar::formats::checks::{CheckParams, RecordingWarning};
-use cogrid_lidar::formats::recording::{RecordingWriter, SourceInfo, SourceWriter};
-use cogrid_lidar::LidarError;
+use cogrid_lidar::formats::recording::{
+    parse_sensor_model, sensor_model_name, RecordingWriter, SourceInfo, SourceWriter,
+};
+use cogrid_lidar::{LidarError, SensorModel};
 use serde::Serialize;
 
 #[cfg(feature = "av2")]
@@ -54,8 +56,10 @@ pub struct ConvertOptions {
     pub nuscenes_channel: String,
     /// nuScenes: the scene (name or token) when the tables hold several.
     pub nuscenes_scene: Option<String>,
-    /// MCAP: the sensor model of every source (default: from the ring count).
-    pub sensor: Option<cogrid_lidar::SensorModel>,
+    /// MCAP: the sensor model of every source; without one it is guessed from
+    /// the ring count of each source's first scan, and the guess is warned
+    /// about ([`sensor_model`] turns a name into one).
+    pub sensor: Option<SensorModel>,
     /// MCAP: topics, names, world frame, match tolerance, ENU origin (its
     /// `checks` are replaced by [`ConvertOptions::checks`]).
     #[cfg(feature = "mcap")]
@@ -117,6 +121,35 @@ pub enum ConvertError {
         /// What is missing.
         what: String,
     },
+}
+
+/// A sensor model name that is none of [`SensorModel::ALL`]'s (as written in
+/// `source.toml`: `vlp16`, `hdl64e`, …; case-insensitive).
+///
+/// ```
+/// let e = cogrid::convert::sensor_model("lidar9000").unwrap_err();
+/// assert_eq!(e.name, "lidar9000");
+/// assert!(e.to_string().contains("vlp16"));
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown sensor model `{name}`: not one of {}", known.join(", "))]
+pub struct UnknownSensorModel {
+    /// The name given.
+    pub name: String,
+    /// The names known.
+    pub known: Vec<String>,
+}
+
+/// The sensor model called `name` ([`ConvertOptions::sensor`] from a name, as
+/// `cogrid convert --sensor NAME` does).
+pub fn sensor_model(name: &str) -> Result<SensorModel, UnknownSensorModel> {
+    parse_sensor_model(name).ok_or_else(|| UnknownSensorModel {
+        name: name.to_string(),
+        known: SensorModel::ALL
+            .iter()
+            .map(|m| sensor_model_name(*m))
+            .collect(),
+    })
 }
 
 /// A source folder being written, with the running report.
