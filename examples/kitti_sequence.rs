@@ -1,81 +1,20 @@
-//! The single-source pipeline on a SemanticKITTI-layout folder with poses:
-//! `velodyne/*.bin`, optional `labels/*.label`, `poses_velodyne.txt` (LiDAR →
-//! world, KITTI 3×4 per line) and `times.txt`. Writes observation, map and
-//! final-grid pictures.
+//! The single-source pipeline on a KITTI odometry / SemanticKITTI sequence
+//! (`velodyne/*.bin`, optional `labels/*.label`, `poses.txt` with `calib.txt`,
+//! `times.txt`), read by the project's KITTI converter: the sequence becomes
+//! a recording folder (`OUT/recording`, LiDAR poses `Tr⁻¹ · T · Tr`), which
+//! [`RecordingFrames`] reads. Writes observation, map and final-grid pictures.
 //!
 //! Run: `cargo run --release --example kitti_sequence -- [DIR] [OUT]`
 //! (default DIR: `../shared/data/kitti-odom-00-first6`, OUT: `out/kitti_sequence`).
 //!
-//! It also shows how to plug your own data into the pipeline: implement
-//! [`FrameSource`] for it.
+//! Your own data: `cogrid convert FORMAT INPUT --out RECORDING` (or
+//! `cogrid::convert`) writes the formats it knows as a recording; for others,
+//! implement [`cogrid::FrameSource`].
 
 use std::path::{Path, PathBuf};
 
-use cogrid::lidar::formats::recording::{SourceInfo, VehicleBody};
-use cogrid::lidar::formats::{kitti, poses, times};
-use cogrid::lidar::SensorModel;
-use cogrid::{FrameScan, FrameSource, Pipeline, PipelineConfig, PipelineError};
-use nalgebra::Isometry3;
-
-/// A SemanticKITTI sequence as one vehicle source.
-struct KittiSequence {
-    dir: PathBuf,
-    info: Vec<SourceInfo>,
-    poses: Vec<Isometry3<f64>>,
-    times: Vec<f64>,
-}
-
-impl KittiSequence {
-    fn open(dir: &Path) -> Result<Self, PipelineError> {
-        let poses = poses::read_poses(dir.join("poses_velodyne.txt"))?;
-        let times = times::read_times(dir.join("times.txt"))?;
-        let scans = std::fs::read_dir(dir.join("velodyne"))
-            .map_err(|e| PipelineError::Io {
-                path: dir.join("velodyne"),
-                source: e,
-            })?
-            .count();
-        let n = scans.min(poses.len()).min(times.len());
-        // KITTI's car: 4.5 m × 1.8 m, HDL-64E 1.73 m above the ground, 0.27 m ahead of the box centre.
-        let body = VehicleBody {
-            length: 4.5,
-            width: 1.8,
-            height: 1.6,
-            mount: [0.27, 0.0, 1.73],
-        };
-        Ok(KittiSequence {
-            dir: dir.to_path_buf(),
-            info: vec![SourceInfo::vehicle("kitti", SensorModel::Hdl64e, body)],
-            poses: poses[..n].to_vec(),
-            times: times[..n].to_vec(),
-        })
-    }
-}
-
-impl FrameSource for KittiSequence {
-    fn sources(&self) -> &[SourceInfo] {
-        &self.info
-    }
-    fn frame_count(&self) -> usize {
-        self.poses.len()
-    }
-    fn frame_time(&self, k: usize) -> f64 {
-        self.times[k]
-    }
-    fn load_frame(&self, k: usize) -> Result<Vec<FrameScan>, PipelineError> {
-        let (mut cloud, _) = kitti::read_bin(self.dir.join(format!("velodyne/{k:06}.bin")))?;
-        let labels = self.dir.join(format!("labels/{k:06}.label"));
-        if labels.exists() {
-            kitti::attach_labels(&mut cloud, &labels)?;
-        }
-        Ok(vec![FrameScan {
-            source: 0,
-            time: self.times[k],
-            cloud,
-            pose: self.poses[k],
-        }])
-    }
-}
+use cogrid::convert::{kitti, ConvertOptions};
+use cogrid::{FrameSource, Pipeline, PipelineConfig, RecordingFrames};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -86,18 +25,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .next()
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("out/kitti_sequence"));
-    let seq = KittiSequence::open(&dir)?;
-    let n = seq.frame_count();
+    // The converter refuses to write over scans: start the recording afresh.
+    let rec = out.join("recording");
+    if rec.exists() {
+        std::fs::remove_dir_all(&rec)?;
+    }
+    let converted = kitti(&dir, &rec, &ConvertOptions::default())?;
+    for w in &converted.warnings {
+        eprintln!("warning: {w}");
+    }
     // Six frames only: thresholds scaled down from the paper's 30/5 (at 10 Hz) so the map forms.
     let mut config = PipelineConfig {
         compare_filters: false,
         ..PipelineConfig::default()
     };
+    // Frames on KITTI's own clock: its Velodyne turns at ~9.64 Hz (times.txt steps ~0.1037 s).
+    config.frames.period = 0.1037;
+    let frames = RecordingFrames::open(&rec, &config.frames)?;
+    let n = frames.frame_count();
     config.map.t_f = 3;
     config.map.t_o = 2;
     config.output.frames = vec![0, n.saturating_sub(1)];
     config.output.contact_sheet_every = 1;
-    let report = Pipeline::new(config)?.run(&seq, None, &out)?;
+    let report = Pipeline::new(config)?.run(&frames, None, &out)?;
     println!("{}", report.table());
     println!("pictures in {}", out.display());
     Ok(())
