@@ -2,13 +2,15 @@
 
 use std::path::PathBuf;
 
+use crate::Extent;
+
 /// What went wrong with a grid.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum GridError {
-    /// A geometry with a bad resolution or origin.
+    /// A geometry with a bad resolution, origin or extent.
     #[error("bad grid geometry: {0}")]
-    BadGeometry(String),
+    BadGeometry(GeometryFault),
     /// Two grids are not on the same lattice (resolution or origin offset).
     #[error("lattice mismatch: {0}")]
     LatticeMismatch(String),
@@ -71,6 +73,43 @@ pub enum GridError {
     },
 }
 
+/// What is wrong with a geometry ([`GridError::BadGeometry`]): the values
+/// rejected, so a caller can tell them apart without parsing a message.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum GeometryFault {
+    /// A grid origin or resolution that is not finite, or a resolution ≤ 0.
+    Placement {
+        /// Origin x (m).
+        origin_x: f64,
+        /// Origin y (m).
+        origin_y: f64,
+        /// Cell side (m).
+        resolution: f64,
+    },
+    /// A lattice resolution that is not finite and > 0.
+    Resolution(f64),
+    /// An extent with a non-finite bound or `min > max`.
+    Extent(Extent),
+}
+
+impl std::fmt::Display for GeometryFault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GeometryFault::Placement {
+                origin_x,
+                origin_y,
+                resolution,
+            } => write!(
+                f,
+                "origin ({origin_x}, {origin_y}), resolution {resolution}"
+            ),
+            GeometryFault::Resolution(r) => write!(f, "resolution {r}"),
+            GeometryFault::Extent(e) => write!(f, "extent {e:?}"),
+        }
+    }
+}
+
 impl GridError {
     /// An I/O error on `path`.
     #[cfg(any(feature = "io", feature = "render"))]
@@ -105,6 +144,9 @@ mod tests {
         assert_each_cause_once(&io);
         assert!(io.to_string().contains("x.npy"));
         assert!(std::error::Error::source(&io).is_some());
+        let bad = GridError::BadGeometry(GeometryFault::Resolution(-1.0));
+        assert_eq!(bad.to_string(), "bad grid geometry: resolution -1");
+        assert_each_cause_once(&bad);
         let mass = GridError::from(dst::MassError::TotalConflict);
         assert_each_cause_once(&mass);
         assert_eq!(mass.to_string(), dst::MassError::TotalConflict.to_string());

@@ -4,7 +4,7 @@
 //! `[x0 + col·r, x0 + (col+1)·r) × [y0 + row·r, y0 + (row+1)·r)`; row 0 is the
 //! southernmost row.
 
-use crate::GridError;
+use crate::{GeometryFault, GridError};
 
 /// An axis-aligned box in ENU metres: `[min_x, max_x) × [min_y, max_y)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,9 +131,11 @@ impl GridGeometry {
             && origin_x.is_finite()
             && origin_y.is_finite();
         if !ok {
-            return Err(GridError::BadGeometry(format!(
-                "origin ({origin_x}, {origin_y}), resolution {resolution}"
-            )));
+            return Err(GridError::BadGeometry(GeometryFault::Placement {
+                origin_x,
+                origin_y,
+                resolution,
+            }));
         }
         Ok(GridGeometry {
             origin_x,

@@ -7,7 +7,7 @@
 //! An origin more than [`LATTICE_TOLERANCE`] cells off a lattice line, or two
 //! different resolutions, is a [`GridError::LatticeMismatch`].
 
-use crate::{Extent, GridError, GridGeometry, Window};
+use crate::{CellRect, Extent, GeometryFault, GridError, GridGeometry, Window};
 
 /// How far (in cells) an origin may sit from a lattice line and still count as
 /// on it: absorbs floating-point noise such as `0.1 · 3 ≠ 0.3`.
@@ -34,12 +34,18 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// A lattice of cell side `resolution` metres; errors unless finite and > 0.
+    /// A lattice of cell side `resolution` metres.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] unless `resolution` is finite and > 0.
     pub fn new(resolution: f64) -> Result<Self, GridError> {
         if resolution.is_finite() && resolution > 0.0 {
             Ok(Lattice { resolution })
         } else {
-            Err(GridError::BadGeometry(format!("resolution {resolution}")))
+            Err(GridError::BadGeometry(GeometryFault::Resolution(
+                resolution,
+            )))
         }
     }
 
@@ -53,8 +59,13 @@ impl Lattice {
         (resolution - self.resolution).abs() <= RESOLUTION_TOLERANCE * self.resolution
     }
 
-    /// The integer index `k` of the lattice line at `coord = k·r`; errors if
-    /// `coord` is more than [`LATTICE_TOLERANCE`] cells off every line.
+    /// The integer index `k` of the lattice line at `coord = k·r`.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if `coord` is not finite, more than
+    /// [`LATTICE_TOLERANCE`] cells off every line, or too far from the origin
+    /// for an `i64` index with room to add sizes.
     pub fn index_of(&self, coord: f64) -> Result<i64, GridError> {
         let q = coord / self.resolution;
         let k = q.round();
@@ -101,25 +112,84 @@ impl Lattice {
         }
     }
 
-    /// The lattice geometry covering `e` (its extent snapped outwards). Errors
-    /// on a non-finite extent or one with `min > max`.
+    /// The geometry of the cells of `rect` (an empty rectangle gives a
+    /// geometry with zero width or height at its corner).
+    pub fn geometry_of(&self, rect: &CellRect) -> GridGeometry {
+        self.geometry(
+            rect.col0,
+            rect.row0,
+            rect.width.max(0) as usize,
+            rect.height.max(0) as usize,
+        )
+    }
+
+    /// The lattice geometry covering `e` (its extent snapped outwards).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] on a non-finite extent or one with `min > max`.
     pub fn covering(&self, e: &Extent) -> Result<GridGeometry, GridError> {
+        Ok(self.geometry_of(&self.covering_rect(e)?))
+    }
+
+    /// The cells covering `e` (snapped outwards), as lattice indices; see
+    /// [`Lattice::covering`].
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] on a non-finite extent or one with `min > max`.
+    pub fn covering_rect(&self, e: &Extent) -> Result<CellRect, GridError> {
         let finite = [e.min_x, e.min_y, e.max_x, e.max_y]
             .iter()
             .all(|v| v.is_finite());
         if !finite || e.min_x > e.max_x || e.min_y > e.max_y {
-            return Err(GridError::BadGeometry(format!("extent {e:?}")));
+            return Err(GridError::BadGeometry(GeometryFault::Extent(*e)));
         }
         let (c0, r0) = (self.floor_index(e.min_x), self.floor_index(e.min_y));
         let (c1, r1) = (
             self.ceil_index(e.max_x).max(c0),
             self.ceil_index(e.max_y).max(r0),
         );
-        Ok(self.geometry(c0, r0, (c1 - c0) as usize, (r1 - r0) as usize))
+        Ok(CellRect {
+            col0: c0,
+            row0: r0,
+            width: c1 - c0,
+            height: r1 - r0,
+        })
     }
 
-    /// The integer cell offset `(round(x0/r), round(y0/r))` of `g`'s origin;
-    /// errors if `g` has another resolution or its origin is off the lattice.
+    /// Where `g` sits on this lattice, in cells: its origin's
+    /// [cell offset](Lattice::cell_offset) and its size.
+    ///
+    /// # Errors
+    ///
+    /// As [`Lattice::cell_offset`].
+    ///
+    /// ```
+    /// use cogrid_grid::{CellRect, GridGeometry, Lattice};
+    /// let lat = Lattice::new(0.5).unwrap();
+    /// let g = GridGeometry::new(-1.0, 2.5, 0.5, 4, 3).unwrap();
+    /// let rect = lat.rect_of(&g).unwrap();
+    /// assert_eq!(rect, CellRect { col0: -2, row0: 5, width: 4, height: 3 });
+    /// assert_eq!(lat.geometry_of(&rect), g);
+    /// ```
+    pub fn rect_of(&self, g: &GridGeometry) -> Result<CellRect, GridError> {
+        let (col0, row0) = self.cell_offset(g)?;
+        Ok(CellRect {
+            col0,
+            row0,
+            width: g.width as i64,
+            height: g.height as i64,
+        })
+    }
+
+    /// The integer cell offset `(round(x0/r), round(y0/r))` of `g`'s origin.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if `g` has another resolution (beyond
+    /// [`RESOLUTION_TOLERANCE`]) or its origin is off the lattice
+    /// ([`Lattice::index_of`]).
     pub fn cell_offset(&self, g: &GridGeometry) -> Result<(i64, i64), GridError> {
         if !self.same_resolution(g.resolution) {
             return Err(GridError::LatticeMismatch(format!(
@@ -133,6 +203,10 @@ impl Lattice {
     /// Map size deduction: the lattice geometry covering the union of all
     /// extents of `geometries` (each must be on this lattice). `None` if there
     /// is none.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if a geometry is not on this lattice.
     pub fn map_size<'a>(
         &self,
         geometries: impl IntoIterator<Item = &'a GridGeometry>,
@@ -151,6 +225,10 @@ impl Lattice {
 
     /// Where `a` and `b` overlap, as one window in each (equal sizes, possibly
     /// empty). Both must be on this lattice.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if `a` or `b` is not on this lattice.
     pub fn overlap(&self, a: &GridGeometry, b: &GridGeometry) -> Result<Overlap, GridError> {
         let (ac, ar) = self.cell_offset(a)?;
         let (bc, br) = self.cell_offset(b)?;
@@ -199,13 +277,21 @@ impl GridGeometry {
         }
     }
 
-    /// The integer cell offset of the origin on this geometry's own lattice;
-    /// errors if the origin is not a multiple of the resolution.
+    /// The integer cell offset of the origin on this geometry's own lattice.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if the origin is not a multiple of the
+    /// resolution.
     pub fn cell_offset(&self) -> Result<(i64, i64), GridError> {
         self.lattice().cell_offset(self)
     }
 
-    /// Where `self` and `other` overlap; errors if they are not on one lattice.
+    /// Where `self` and `other` overlap.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LatticeMismatch`] if they are not on one lattice.
     ///
     /// ```
     /// use cogrid_grid::{GridGeometry, Window};
@@ -222,6 +308,10 @@ impl GridGeometry {
 
     /// The lattice geometry of resolution `resolution` covering `extent`
     /// (snapped outwards); see [`Lattice::covering`].
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] on a bad resolution or extent.
     pub fn covering(extent: &Extent, resolution: f64) -> Result<GridGeometry, GridError> {
         Lattice::new(resolution)?.covering(extent)
     }

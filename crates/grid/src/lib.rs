@@ -41,6 +41,7 @@
 /// The DST core this crate is built on (`cogrid-dst-core`): masses, rules, decisions.
 pub extern crate cogrid_dst_core as dst;
 
+mod cell_rect;
 pub mod combine;
 pub mod convert;
 pub mod decision;
@@ -54,7 +55,8 @@ mod raster;
 pub mod render;
 mod window;
 
-pub use error::GridError;
+pub use cell_rect::CellRect;
+pub use error::{GeometryFault, GridError};
 pub use geometry::{Extent, GridGeometry};
 pub use lattice::{Lattice, Overlap, LATTICE_TOLERANCE, RESOLUTION_TOLERANCE};
 pub use raster::{CategoricalGrid, MapGrid, MassGrid, Raster};

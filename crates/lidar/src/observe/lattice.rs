@@ -11,19 +11,27 @@
 //! fixed map bounds when the lattice has them). The observation's *extent* is
 //! the smaller box of cells the scan actually touched (see
 //! [`crate::observe::Observation::extent`]).
+//!
+//! The lattice itself — resolution, snapping, cell indices, the on-lattice
+//! tolerance — is the grid crate's [`cogrid_grid::Lattice`]; this type adds
+//! only what is particular to observations (the window around a sensor and
+//! the optional bounds) and delegates every snapping and index computation.
 
-use cogrid_grid::{Extent, GridGeometry};
+use cogrid_grid::{Extent, GridError, GridGeometry, Lattice};
+
+pub(crate) use cogrid_grid::CellRect;
 
 use crate::observe::ObserveError;
-
-/// How far (in cells) an origin may sit from a lattice line and still be on it.
-pub const ON_LATTICE_TOLERANCE: f64 = 1e-6;
 
 /// Largest window the projector allocates (cells); larger ones are a
 /// configuration error (a typo such as a 1 mm resolution), not an OOM.
 pub const MAX_WINDOW_CELLS: usize = 1 << 26;
 
-/// The lattice of a run: a resolution and, optionally, fixed map bounds.
+/// Largest lattice index of a window corner; farther is a configuration error.
+const MAX_WINDOW_INDEX: u64 = 1_000_000_000_000_000;
+
+/// The lattice of a run (a [`cogrid_grid::Lattice`]) and, optionally, fixed
+/// map bounds that every window is clipped to.
 ///
 /// ```
 /// use cogrid_lidar::observe::ObservationLattice;
@@ -35,75 +43,48 @@ pub const MAX_WINDOW_CELLS: usize = 1 << 26;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObservationLattice {
-    resolution: f64,
-    bounds: Option<GridGeometry>,
+    lattice: Lattice,
+    /// The bounds and their cells on `lattice` (checked at construction).
+    bounds: Option<(GridGeometry, CellRect)>,
 }
 
-/// Integer lattice coordinates of a grid: lower-left cell index and size.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct CellRect {
-    pub col0: i64,
-    pub row0: i64,
-    pub width: i64,
-    pub height: i64,
-}
-
-impl CellRect {
-    pub(crate) fn intersect(&self, o: &CellRect) -> CellRect {
-        let c0 = self.col0.max(o.col0);
-        let r0 = self.row0.max(o.row0);
-        let c1 = (self.col0 + self.width).min(o.col0 + o.width);
-        let r1 = (self.row0 + self.height).min(o.row0 + o.height);
-        CellRect {
-            col0: c0,
-            row0: r0,
-            width: (c1 - c0).max(0),
-            height: (r1 - r0).max(0),
-        }
-    }
-
-    pub(crate) fn union(&self, o: &CellRect) -> CellRect {
-        if self.is_empty() {
-            return *o;
-        }
-        if o.is_empty() {
-            return *self;
-        }
-        let c0 = self.col0.min(o.col0);
-        let r0 = self.row0.min(o.row0);
-        let c1 = (self.col0 + self.width).max(o.col0 + o.width);
-        let r1 = (self.row0 + self.height).max(o.row0 + o.height);
-        CellRect {
-            col0: c0,
-            row0: r0,
-            width: c1 - c0,
-            height: r1 - r0,
-        }
-    }
-
-    pub(crate) fn is_empty(&self) -> bool {
-        self.width <= 0 || self.height <= 0
+/// A grid-crate lattice error as this step's: a mismatch stays a
+/// [`ObserveError::LatticeMismatch`], a bad extent or resolution is a
+/// [`ObserveError::BadConfig`].
+fn from_grid(e: GridError) -> ObserveError {
+    match e {
+        GridError::LatticeMismatch(m) => ObserveError::LatticeMismatch(m),
+        GridError::BadGeometry(f) => ObserveError::BadConfig(format!("bad {f}")),
+        e => ObserveError::Grid(e),
     }
 }
 
 impl ObservationLattice {
-    /// A lattice of cell side `resolution` metres, unbounded. Errors unless
-    /// the resolution is finite and positive.
+    /// A lattice of cell side `resolution` metres, unbounded.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::BadConfig`] unless the resolution is finite and > 0.
     pub fn new(resolution: f64) -> Result<Self, ObserveError> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(ObserveError::BadConfig(format!(
+        let lattice = Lattice::new(resolution).map_err(|_| {
+            ObserveError::BadConfig(format!(
                 "lattice resolution {resolution} m must be finite and > 0"
-            )));
-        }
+            ))
+        })?;
         Ok(ObservationLattice {
-            resolution,
+            lattice,
             bounds: None,
         })
     }
 
     /// A lattice fixed to a map geometry: its resolution, and windows clipped
-    /// to it. Errors ([`ObserveError::LatticeMismatch`]) if the geometry's
-    /// origin is not a whole multiple of its resolution.
+    /// to it.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::LatticeMismatch`] if the geometry's origin is not a
+    /// whole multiple of its resolution; [`ObserveError::BadConfig`] if the
+    /// resolution is not finite and > 0.
     ///
     /// ```
     /// use cogrid_grid::GridGeometry;
@@ -117,13 +98,14 @@ impl ObservationLattice {
     /// ```
     pub fn with_bounds(map: GridGeometry) -> Result<Self, ObserveError> {
         let mut lat = ObservationLattice::new(map.resolution)?;
-        lat.rect_of(&map)?;
-        lat.bounds = Some(map);
+        let rect = lat.rect_of(&map)?;
+        lat.bounds = Some((map, rect));
         Ok(lat)
     }
 
-    /// The same lattice as the grid crate's [`cogrid_grid::Lattice`] (for map
-    /// size deduction, overlaps and fusion there); the bounds are not carried.
+    /// The grid crate's [`cogrid_grid::Lattice`] this lattice is built on (for
+    /// map size deduction, overlaps and fusion there); the bounds are not
+    /// carried.
     ///
     /// ```
     /// use cogrid_lidar::observe::ObservationLattice;
@@ -131,65 +113,47 @@ impl ObservationLattice {
     /// let w = lat.window(10.0, 5.0, 20.0).unwrap();
     /// assert!(lat.grid_lattice().cell_offset(&w).is_ok());
     /// ```
-    pub fn grid_lattice(&self) -> cogrid_grid::Lattice {
-        cogrid_grid::Lattice::new(self.resolution).expect("resolution checked at construction")
+    pub fn grid_lattice(&self) -> Lattice {
+        self.lattice
     }
 
     /// Cell side (m).
     pub fn resolution(&self) -> f64 {
-        self.resolution
+        self.lattice.resolution()
     }
 
     /// The fixed map bounds, if any.
     pub fn bounds(&self) -> Option<&GridGeometry> {
-        self.bounds.as_ref()
-    }
-
-    /// The lattice index `k` of a coordinate lying on a lattice line `k·r`.
-    fn index_of(&self, coord: f64, what: &str) -> Result<i64, ObserveError> {
-        let q = coord / self.resolution;
-        let k = q.round();
-        if !q.is_finite() || (q - k).abs() > ON_LATTICE_TOLERANCE || k.abs() > 1e15 {
-            return Err(ObserveError::LatticeMismatch(format!(
-                "{what} {coord} m is not a multiple of the resolution {} m",
-                self.resolution
-            )));
-        }
-        Ok(k as i64)
+        self.bounds.as_ref().map(|(g, _)| g)
     }
 
     /// Checks that `g` is on this lattice (same resolution, origin on a line).
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::LatticeMismatch`] if it is not.
     pub fn check(&self, g: &GridGeometry) -> Result<(), ObserveError> {
         self.rect_of(g).map(|_| ())
     }
 
     pub(crate) fn rect_of(&self, g: &GridGeometry) -> Result<CellRect, ObserveError> {
-        if (g.resolution - self.resolution).abs() > 1e-9 * self.resolution {
-            return Err(ObserveError::LatticeMismatch(format!(
-                "grid resolution {} m differs from the lattice's {} m",
-                g.resolution, self.resolution
-            )));
-        }
-        Ok(CellRect {
-            col0: self.index_of(g.origin_x, "origin x")?,
-            row0: self.index_of(g.origin_y, "origin y")?,
-            width: g.width as i64,
-            height: g.height as i64,
-        })
+        self.lattice.rect_of(g).map_err(from_grid)
     }
 
     pub(crate) fn geometry_of(&self, rect: &CellRect) -> GridGeometry {
-        GridGeometry {
-            origin_x: rect.col0 as f64 * self.resolution,
-            origin_y: rect.row0 as f64 * self.resolution,
-            resolution: self.resolution,
-            width: rect.width.max(0) as usize,
-            height: rect.height.max(0) as usize,
+        self.lattice.geometry_of(rect)
+    }
+
+    /// `rect` clipped to the bounds, if any.
+    fn clip(&self, rect: CellRect) -> CellRect {
+        match &self.bounds {
+            Some((_, b)) => rect.intersect(b),
+            None => rect,
         }
     }
 
     /// Cells covering `[cx − reach, cx + reach] × [cy − reach, cy + reach]`,
-    /// snapped outwards, before clipping.
+    /// snapped outwards (at least one cell), clipped to the bounds.
     pub(crate) fn reach_rect(
         &self,
         cx: f64,
@@ -201,78 +165,60 @@ impl ObservationLattice {
                 "window centre ({cx}, {cy}) m and reach {reach} m must be finite, reach ≥ 0"
             )));
         }
-        let r = self.resolution;
-        let c0 = ((cx - reach) / r + ON_LATTICE_TOLERANCE).floor();
-        let r0 = ((cy - reach) / r + ON_LATTICE_TOLERANCE).floor();
-        let c1 = ((cx + reach) / r - ON_LATTICE_TOLERANCE)
-            .ceil()
-            .max(c0 + 1.0);
-        let r1 = ((cy + reach) / r - ON_LATTICE_TOLERANCE)
-            .ceil()
-            .max(r0 + 1.0);
-        if c0.abs() > 1e15 || r0.abs() > 1e15 {
+        let lat = &self.lattice;
+        let (c0, r0) = (lat.floor_index(cx - reach), lat.floor_index(cy - reach));
+        if c0.unsigned_abs() > MAX_WINDOW_INDEX || r0.unsigned_abs() > MAX_WINDOW_INDEX {
             return Err(ObserveError::BadConfig(format!(
                 "window centre ({cx}, {cy}) m is too far from the ENU origin"
             )));
         }
-        let (w, h) = ((c1 - c0) as u64, (r1 - r0) as u64);
+        let c1 = lat.ceil_index(cx + reach).max(c0 + 1);
+        let r1 = lat.ceil_index(cy + reach).max(r0 + 1);
+        let (w, h) = (c1.abs_diff(c0), r1.abs_diff(r0));
         if w.saturating_mul(h) > MAX_WINDOW_CELLS as u64 {
             return Err(ObserveError::BadConfig(format!(
-                "a reach of {reach} m at {r} m per cell makes a {w}×{h} window, over {MAX_WINDOW_CELLS} cells"
+                "a reach of {reach} m at {} m per cell makes a {w}×{h} window, over {MAX_WINDOW_CELLS} cells",
+                self.resolution()
             )));
         }
-        let rect = CellRect {
-            col0: c0 as i64,
-            row0: r0 as i64,
+        Ok(self.clip(CellRect {
+            col0: c0,
+            row0: r0,
             width: w as i64,
             height: h as i64,
-        };
-        Ok(match &self.bounds {
-            Some(b) => rect.intersect(&self.rect_of(b)?),
-            None => rect,
-        })
+        }))
     }
 
     /// The window of a scan: `reach` metres around ENU `(cx, cy)`, snapped
     /// outwards to the lattice and clipped to the map bounds (possibly 0×0 if
-    /// the reach misses the bounds). Errors on non-finite input or a window
-    /// over [`MAX_WINDOW_CELLS`].
+    /// the reach misses the bounds).
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::BadConfig`] on non-finite input, a negative reach, a
+    /// centre too far from the ENU origin, or a window over
+    /// [`MAX_WINDOW_CELLS`].
     pub fn window(&self, cx: f64, cy: f64, reach: f64) -> Result<GridGeometry, ObserveError> {
         Ok(self.geometry_of(&self.reach_rect(cx, cy, reach)?))
     }
 
     /// The lattice geometry covering `extent`, snapped outwards (and clipped
-    /// to the bounds). Errors on a non-finite extent or `min > max`.
+    /// to the bounds); [`cogrid_grid::Lattice::covering`] plus the bounds.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::BadConfig`] on a non-finite extent or `min > max`.
     pub fn covering(&self, extent: &Extent) -> Result<GridGeometry, ObserveError> {
-        let e = extent;
-        let ok = [e.min_x, e.min_y, e.max_x, e.max_y]
-            .iter()
-            .all(|v| v.is_finite())
-            && e.min_x <= e.max_x
-            && e.min_y <= e.max_y;
-        if !ok {
-            return Err(ObserveError::BadConfig(format!("bad extent {e:?}")));
-        }
-        let r = self.resolution;
-        let c0 = (e.min_x / r + ON_LATTICE_TOLERANCE).floor() as i64;
-        let r0 = (e.min_y / r + ON_LATTICE_TOLERANCE).floor() as i64;
-        let c1 = (e.max_x / r - ON_LATTICE_TOLERANCE).ceil() as i64;
-        let r1 = (e.max_y / r - ON_LATTICE_TOLERANCE).ceil() as i64;
-        let rect = CellRect {
-            col0: c0,
-            row0: r0,
-            width: (c1 - c0).max(0),
-            height: (r1 - r0).max(0),
-        };
-        let rect = match &self.bounds {
-            Some(b) => rect.intersect(&self.rect_of(b)?),
-            None => rect,
-        };
-        Ok(self.geometry_of(&rect))
+        let rect = self.lattice.covering_rect(extent).map_err(from_grid)?;
+        Ok(self.geometry_of(&self.clip(rect)))
     }
 
     /// The smallest lattice geometry holding all `grids` (each checked to be
     /// on this lattice); `None` if there is none or all are empty.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::LatticeMismatch`] if a grid is not on this lattice.
     pub fn union_of<'a>(
         &self,
         grids: impl IntoIterator<Item = &'a GridGeometry>,

@@ -50,7 +50,15 @@ pub use frames::{
     group_frames, Frame, FrameClock, Framing, ScanStamp, Unassigned, UnassignedReason,
 };
 pub use fuse::{fuse, fuse_with, observe_frame, MAX_FUSED_CELLS};
-pub use lattice::{ObservationLattice, MAX_WINDOW_CELLS, ON_LATTICE_TOLERANCE};
+pub use lattice::{ObservationLattice, MAX_WINDOW_CELLS};
+
+/// How far (in cells) an origin may sit from a lattice line and still be on
+/// it: the grid crate's [`cogrid_grid::LATTICE_TOLERANCE`], its one home.
+#[deprecated(
+    since = "0.1.0",
+    note = "the lattice has one home: use `cogrid_grid::LATTICE_TOLERANCE`"
+)]
+pub const ON_LATTICE_TOLERANCE: f64 = cogrid_grid::LATTICE_TOLERANCE;
 pub use observation::{FusedObservation, Observation, ObservationGrid, ObservationStats, SourceId};
 pub use project::{Projector, ScanInput};
 pub use traverse::traverse_cells;
