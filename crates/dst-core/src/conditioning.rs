@@ -19,7 +19,7 @@ pub fn condition(m: &Mass, b: FocalSet) -> Result<Mass, MassError> {
     // The mass left off ∅ is Pl(B); normalising by it fails only when it is 0.
     condition_unnormalised(m, b)
         .normalised()
-        .map_err(|_| MassError::ZeroPlausibility(b.to_string()))
+        .map_err(|_| MassError::ZeroPlausibility(b))
 }
 
 /// Unnormalised conditioning: m(A ‖ B) = Σ_{C ∩ B = A} m(C), the mass

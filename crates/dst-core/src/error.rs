@@ -1,5 +1,7 @@
 //! Typed errors for invalid mass functions.
 
+use crate::FocalSet;
+
 /// Why a mass function was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -7,16 +9,16 @@ pub enum MassError {
     /// A mass is NaN or infinite.
     #[error("mass on {set} is not finite ({value})")]
     NotFinite {
-        /// The focal set, displayed.
-        set: String,
+        /// The focal set (a map-frame set as its refinement on Θ: P ↦ P = {F,D}).
+        set: FocalSet,
         /// The offending value.
         value: f32,
     },
     /// A mass is negative.
     #[error("mass on {set} is negative ({value})")]
     Negative {
-        /// The focal set, displayed.
-        set: String,
+        /// The focal set (a map-frame set as its refinement on Θ: P ↦ P = {F,D}).
+        set: FocalSet,
         /// The offending value.
         value: f32,
     },
@@ -55,7 +57,7 @@ pub enum MassError {
     },
     /// Conditioning on a set of zero plausibility.
     #[error("conditioning on {0} whose plausibility is zero")]
-    ZeroPlausibility(String),
+    ZeroPlausibility(FocalSet),
 }
 
 #[cfg(test)]
@@ -68,10 +70,29 @@ mod tests {
         let all = [
             MassError::TotalConflict,
             MassError::LengthMismatch { a: 1, b: 2, out: 3 },
+            MassError::ZeroPlausibility(FocalSet::O),
         ];
         for e in &all {
             assert_each_cause_once(e);
             assert!(std::error::Error::source(e).is_none());
         }
+    }
+
+    #[test]
+    fn sets_print_by_name() {
+        let e = MassError::Negative {
+            set: FocalSet::P,
+            value: -0.5,
+        };
+        assert_eq!(e.to_string(), "mass on P is negative (-0.5)");
+        let e = MassError::NotFinite {
+            set: FocalSet::F | FocalSet::I,
+            value: f32::NAN,
+        };
+        assert_eq!(e.to_string(), "mass on {F,I} is not finite (NaN)");
+        assert_eq!(
+            MassError::ZeroPlausibility(FocalSet::O).to_string(),
+            "conditioning on O whose plausibility is zero"
+        );
     }
 }

@@ -196,7 +196,7 @@ impl MapMass {
                     value: a.bits(),
                 });
             }
-            check_value(a, v)?;
+            check_value(a.refine(), v)?;
             m[a.index()] += v;
         }
         MapMass::from_array(m)
@@ -206,7 +206,7 @@ impl MapMass {
     pub fn from_array(m: [f32; 8]) -> Result<MapMass, MassError> {
         let mut sum = 0.0f32;
         for (i, &v) in m.iter().enumerate() {
-            check_value(MapSet::from_bits_retain(i as u8), v)?;
+            check_value(MapSet::from_bits_retain(i as u8).refine(), v)?;
             sum += v;
         }
         check_sum(sum)?;

@@ -200,20 +200,14 @@ pub(crate) fn check_in_theta(k: usize, a: FocalSet) -> Result<(), MassError> {
     }
 }
 
-/// A mass value must be finite and non-negative; `a` is its set (on Θ or Θ_M),
-/// displayed in the error.
-pub(crate) fn check_value(a: impl core::fmt::Display, v: f32) -> Result<(), MassError> {
+/// A mass value must be finite and non-negative; `a` is its set on Θ (a map
+/// set's refinement), named in the error.
+pub(crate) fn check_value(a: FocalSet, v: f32) -> Result<(), MassError> {
     if !v.is_finite() {
-        return Err(MassError::NotFinite {
-            set: a.to_string(),
-            value: v,
-        });
+        return Err(MassError::NotFinite { set: a, value: v });
     }
     if v < 0.0 {
-        return Err(MassError::Negative {
-            set: a.to_string(),
-            value: v,
-        });
+        return Err(MassError::Negative { set: a, value: v });
     }
     Ok(())
 }

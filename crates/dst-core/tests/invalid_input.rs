@@ -15,13 +15,13 @@ use proptest::prelude::*;
 fn bad_values_are_named() {
     let e = Mass::from_pairs([(FocalSet::F, f32::NAN), (FocalSet::THETA, 1.0)]).unwrap_err();
     assert!(
-        matches!(e, MassError::NotFinite { ref set, .. } if set == "F"),
+        matches!(e, MassError::NotFinite { set, .. } if set == FocalSet::F),
         "{e}"
     );
     let e = Mass::from_pairs([(FocalSet::F, f32::INFINITY)]).unwrap_err();
     assert!(matches!(e, MassError::NotFinite { .. }));
     let e = Mass::from_pairs([(FocalSet::P, -0.5), (FocalSet::THETA, 1.5)]).unwrap_err();
-    assert!(matches!(e, MassError::Negative { ref set, value } if set == "P" && value == -0.5));
+    assert!(matches!(e, MassError::Negative { set, value } if set == FocalSet::P && value == -0.5));
     let e = Mass::from_pairs([(FocalSet::P, 0.5)]).unwrap_err();
     assert_eq!(
         e,
@@ -95,7 +95,7 @@ fn undefined_operations() {
     assert_eq!(empty.normalised(), Err(MassError::TotalConflict));
     assert_eq!(
         condition(&f, FocalSet::O),
-        Err(MassError::ZeroPlausibility("O".into()))
+        Err(MassError::ZeroPlausibility(FocalSet::O))
     );
     // Near-total conflict is not an error: exact recomputation, then normalisation.
     let a = Mass::from_pairs([(FocalSet::F, 0.999_999), (FocalSet::D, 0.000_001)]).unwrap();
@@ -162,7 +162,7 @@ fn bytes_outside_theta() {
 #[test]
 fn map_frame_validation() {
     assert!(
-        matches!(MapMass::from_pairs([(MapSet::P, f32::NAN)]), Err(MassError::NotFinite { ref set, .. }) if set == "P")
+        matches!(MapMass::from_pairs([(MapSet::P, f32::NAN)]), Err(MassError::NotFinite { set, .. }) if set == FocalSet::P)
     );
     assert!(matches!(
         MapMass::from_array([0.5; 8]),
