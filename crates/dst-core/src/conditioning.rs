@@ -5,7 +5,11 @@ use crate::{FocalSet, Mass, MassError};
 /// Dempster conditioning: m(A | B) = Σ_{C ∩ B = A} m(C) / Pl(B) for A ≠ ∅,
 /// m(∅ | B) = 0. The same as Dempster's rule with the categorical mass on B.
 ///
+/// # Errors
+///
 /// [`MassError::ZeroPlausibility`] if Pl(B) = 0 (nothing is compatible with B).
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{condition, FocalSet, Mass};

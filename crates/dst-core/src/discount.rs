@@ -37,6 +37,9 @@ fn check_rate(alpha: f32) -> Result<f32, MassError> {
 
 impl DiscountRates {
     /// The same rate α for every set (classical discounting).
+    ///
+    /// # Errors
+    ///
     /// [`MassError::FactorOutOfRange`] unless α ∈ [0, 1] (NaN included).
     pub fn uniform(alpha: f32) -> Result<DiscountRates, MassError> {
         Self::per_set([check_rate(alpha)?; 16])
@@ -44,6 +47,10 @@ impl DiscountRates {
 
     /// Rate `alpha_dynamic` on every set A ≠ Θ that contains D (D, M, O, P,
     /// {F,D}, …), `alpha` on the others: evidence of moving objects ages faster.
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::FactorOutOfRange`] unless both rates are in [0, 1].
     pub fn dynamic(alpha: f32, alpha_dynamic: f32) -> Result<DiscountRates, MassError> {
         let (a, d) = (check_rate(alpha)?, check_rate(alpha_dynamic)?);
         let mut rates = [a; 16];
@@ -55,8 +62,11 @@ impl DiscountRates {
         Self::per_set(rates)
     }
 
-    /// Any rates, `rates[A.index()]` = α(A). [`MassError::FactorOutOfRange`]
-    /// names the first rate outside [0, 1].
+    /// Any rates, `rates[A.index()]` = α(A).
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::FactorOutOfRange`], naming the first rate outside [0, 1].
     pub fn per_set(rates: [f32; 16]) -> Result<DiscountRates, MassError> {
         let mut keep = [0.0f32; 16];
         for (k, &r) in keep.iter_mut().zip(&rates) {
@@ -89,7 +99,12 @@ impl DiscountRates {
 }
 
 /// Classical discounting at rate α (see the module doc).
+///
+/// # Errors
+///
 /// [`MassError::FactorOutOfRange`] unless α ∈ [0, 1].
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{discount, FocalSet, Mass};

@@ -127,8 +127,12 @@ impl FocalSet {
 
     /// Views bytes as focal sets (no copy), if every byte is `< 16`.
     ///
-    /// Errors with [`crate::MassError::InvalidFocalSet`] naming the first byte
-    /// that is not a subset of Θ.
+    /// # Errors
+    ///
+    /// [`crate::MassError::InvalidFocalSet`] naming the first byte that is not a
+    /// subset of Θ.
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_dst_core::FocalSet;

@@ -39,6 +39,7 @@
 //! rules::categorical::conjunctive_slice(&[FocalSet::O, FocalSet::F], &[FocalSet::P; 2], &mut out).unwrap();
 //! assert_eq!(out, [FocalSet::D, FocalSet::F]);
 //! ```
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 
 mod conditioning;

@@ -180,6 +180,15 @@ impl MapMass {
     /// From `(set, mass)` pairs (repeated sets add up), validated like
     /// [`Mass::from_pairs`]: finite, ≥ 0, sets inside Θ_M, Σ = 1 ± [`MASS_TOLERANCE`].
     ///
+    /// # Errors
+    ///
+    /// [`MassError::InvalidFocalSet`] for a set outside Θ_M (naming the pair's
+    /// position); [`MassError::NotFinite`], [`MassError::Negative`] for a bad value
+    /// (naming its set's refinement on Θ); [`MassError::NotNormalised`] if the sum
+    /// is not 1.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_dst_core::{MapMass, MapSet, MassError};
     /// assert!(MapMass::from_pairs([(MapSet::I, 0.5), (MapSet::S, 0.5)]).is_ok());
@@ -203,6 +212,11 @@ impl MapMass {
     }
 
     /// From the 8 dense values, validated (finite, ≥ 0, Σ = 1 ± [`MASS_TOLERANCE`]).
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::NotFinite`], [`MassError::Negative`] for a bad value (naming
+    /// its set's refinement on Θ); [`MassError::NotNormalised`] if the sum is not 1.
     pub fn from_array(m: [f32; 8]) -> Result<MapMass, MassError> {
         let mut sum = 0.0f32;
         for (i, &v) in m.iter().enumerate() {

@@ -42,9 +42,12 @@ impl Mass {
         Mass { m }
     }
 
-    /// Simple support: m(A) = w, m(Θ) = 1 − w. Errors if `w ∉ [0, 1]`
-    /// ([`MassError::FactorOutOfRange`]) or if `a` has bits outside Θ
-    /// ([`MassError::InvalidFocalSet`]).
+    /// Simple support: m(A) = w, m(Θ) = 1 − w.
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::FactorOutOfRange`] if `w ∉ [0, 1]`; [`MassError::InvalidFocalSet`]
+    /// if `a` has bits outside Θ.
     pub fn simple_support(a: FocalSet, w: f32) -> Result<Mass, MassError> {
         if !(0.0..=1.0).contains(&w) {
             return Err(MassError::FactorOutOfRange(w));
@@ -62,6 +65,14 @@ impl Mass {
     /// naming the pair's position), and the sum 1 ± [`MASS_TOLERANCE`]
     /// ([`MassError::NotNormalised`]). Nothing is rescaled: normalising is
     /// the caller's explicit choice ([`Mass::normalised`]).
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::NotFinite`], [`MassError::Negative`] for a bad value (naming its
+    /// set), [`MassError::InvalidFocalSet`] for a set outside Θ (naming the pair's
+    /// position), [`MassError::NotNormalised`] if the sum is not 1 ± [`MASS_TOLERANCE`].
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_dst_core::{FocalSet, Mass, MassError};
@@ -88,6 +99,11 @@ impl Mass {
     }
 
     /// Builds a mass from its 16 dense values, validated (finite, ≥ 0, Σ = 1 ± [`MASS_TOLERANCE`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`Mass::from_pairs`]: [`MassError::NotFinite`], [`MassError::Negative`],
+    /// [`MassError::NotNormalised`].
     pub fn from_array(m: [f32; 16]) -> Result<Mass, MassError> {
         let mut sum = 0.0f32;
         for (i, &v) in m.iter().enumerate() {
@@ -137,6 +153,12 @@ impl Mass {
     /// Explicit normalisation: m(∅) removed and the rest rescaled by
     /// 1 / Σ_{A≠∅} m(A) (= 1/(1 − m(∅)) for a valid mass). All mass on ∅ is
     /// [`MassError::TotalConflict`].
+    ///
+    /// # Errors
+    ///
+    /// [`MassError::TotalConflict`] if all the mass is on ∅.
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_dst_core::{FocalSet, Mass};

@@ -50,6 +50,12 @@ impl Pignistic {
 /// to 1. A mass with all its mass on ∅ (m(∅) = 1, nothing left to share) is
 /// [`MassError::TotalConflict`].
 ///
+/// # Errors
+///
+/// [`MassError::TotalConflict`] if m(∅) = 1.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_dst_core::{pignistic, FocalSet, Mass, MassError};
 /// let m = Mass::from_pairs([(FocalSet::EMPTY, 0.5), (FocalSet::D, 0.5)]).unwrap();

@@ -45,6 +45,11 @@ impl SparseMass {
     /// Validated like [`Mass::from_pairs`] (finite, ≥ 0,
     /// Σ = 1 ± [`MASS_TOLERANCE`](crate::MASS_TOLERANCE)); a set with bits outside Θ
     /// is [`MassError::InvalidFocalSet`] (naming the pair's position).
+    ///
+    /// # Errors
+    ///
+    /// As [`Mass::from_pairs`]: [`MassError::NotFinite`], [`MassError::Negative`],
+    /// [`MassError::InvalidFocalSet`], [`MassError::NotNormalised`].
     pub fn from_pairs<I: IntoIterator<Item = (FocalSet, f32)>>(
         pairs: I,
     ) -> Result<SparseMass, MassError> {

@@ -134,6 +134,10 @@ pub fn focal_set() -> impl Strategy<Value = FocalSet> {
 }
 
 /// A valid map-frame mass (on the 8 subsets of Θ_M), possibly with m(∅) > 0.
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "weights normalised in f64 sum to 1 within `MASS_TOLERANCE` in f32"
+)]
 pub fn map_mass() -> impl Strategy<Value = MapMass> {
     ::proptest::array::uniform8(weight()).prop_map(|w| {
         let s: f64 = w.iter().sum();
@@ -149,6 +153,10 @@ pub fn map_mass() -> impl Strategy<Value = MapMass> {
 }
 
 /// Any map set (the 8 subsets of Θ_M).
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "every value below 8 is a map set"
+)]
 pub fn map_set() -> impl Strategy<Value = MapSet> {
     (0u8..8).prop_map(|b| MapSet::from_bits(b).expect("3 bits are a map set"))
 }

@@ -1,9 +1,16 @@
 //! Test support for this crate and the crates above it (feature `proptest`,
 //! the property-testing kit): checks their test suites share.
 
-/// Walks `e`'s `source()` chain and panics if a message repeats the text of
-/// its cause, so a report that prints every cause shows each once; panics too
-/// on a chain deeper than 16 (a cycle).
+/// Walks `e`'s `source()` chain and checks that no message repeats the text of
+/// its cause, so a report that prints every cause shows each once (and that
+/// the chain is not deeper than 16, a cycle).
+///
+/// # Panics
+///
+/// If a message contains the text of its cause, or if the chain is deeper than
+/// 16 — that is the check.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::testing::assert_each_cause_once;

@@ -65,6 +65,12 @@ impl Gate {
     /// [`DetectionAccumulator`](crate::DetectionAccumulator)) also takes `0`
     /// and `+∞` (no gate).
     ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] unless the distance is finite and `> 0`.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_eval::Gate;
     /// assert!(Gate::new(2.0).validate().is_ok());
@@ -154,6 +160,13 @@ pub fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Gated assignment of `truth` to `detections` (ENU metres), as described in the module doc.
 ///
+/// # Errors
+///
+/// [`EvalError::NonFinite`] on a non-finite position (naming it),
+/// [`EvalError::InvalidParameter`] on a bad gate (NaN or negative).
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::{assign, Gate};
 /// // Gate 2 m. t1–d1 (2.79 m) is forbidden. The unconstrained minimum sum pairs
@@ -195,7 +208,14 @@ pub fn assign(
 /// Among the matchings of allowed pairs only, the one with the most pairs is
 /// chosen, then the one with the smallest total cost (as [`assign`], which is
 /// this with Euclidean distance and a gate). Returns `(row, column)` pairs
-/// sorted by row; a non-finite or negative cost is an error.
+/// sorted by row.
+///
+/// # Errors
+///
+/// [`EvalError::NonFinite`] or [`EvalError::InvalidParameter`] on a cost that is
+/// not finite or is negative.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_eval::assign_costs;

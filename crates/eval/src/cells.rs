@@ -44,7 +44,11 @@ impl CellClass {
         self as usize
     }
 
-    /// Decodes a truth code: `Ok(None)` for 0, an error for codes above 4.
+    /// Decodes a truth code: `Ok(None)` for 0.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::UnknownTruthCode`] for a code above 4 (naming the cell).
     pub fn from_code(code: u8, col: usize, row: usize) -> Result<Option<CellClass>, EvalError> {
         match code {
             0 => Ok(None),
@@ -174,6 +178,13 @@ impl CellScores {
 
 /// Scores `pred` against `truth` cell by cell; both rasters must share one geometry.
 ///
+/// # Errors
+///
+/// [`EvalError::GeometryMismatch`] if the rasters do not share one geometry,
+/// [`EvalError::UnknownTruthCode`] on a truth code above 4.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::cells::{decide_focal, score_cells, CellClass};
 /// use cogrid_dst_core::FocalSet;
@@ -196,6 +207,10 @@ pub fn score_cells<T>(
 
 /// Scores a background map: as [`score_cells`], but truth *dynamic* counts as
 /// passable (a map has no moving objects; the ground under them is passable).
+///
+/// # Errors
+///
+/// As [`score_cells`].
 pub fn score_background_map<T>(
     truth: &Raster<u8>,
     map: &Raster<T>,

@@ -77,6 +77,14 @@ struct ObjectHistory {
 
 /// CLEAR MOT over frames (strictly increasing frame indices).
 ///
+/// # Errors
+///
+/// [`EvalError::InvalidParameter`] if frame indices are not strictly increasing
+/// or the gate is bad, [`EvalError::NonFinite`] on a non-finite position,
+/// [`EvalError::DuplicateId`] if an id appears twice on one side of a frame.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::{clear_mot, Gate, Tracked, TrackingFrame};
 /// let f = |frame, h: u64| TrackingFrame {
@@ -90,6 +98,10 @@ struct ObjectHistory {
 /// assert_eq!(m.mota, Some(1.0 - 1.0 / 3.0));
 /// assert_eq!(m.motp, Some(0.5));
 /// ```
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "the `expect` reads the cost of a pair the assignment allowed"
+)]
 pub fn clear_mot(frames: &[TrackingFrame], gate: Gate) -> Result<ClearMot, EvalError> {
     gate.validate_matching()?;
     validate(frames)?;

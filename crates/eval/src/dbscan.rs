@@ -389,6 +389,10 @@ impl Squeeze {
 
 impl Dbscan {
     /// Checks the parameters: `eps` finite and `> 0`, `min_points ≥ 1`.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), EvalError> {
         if !(self.eps.is_finite() && self.eps > 0.0) {
             return Err(EvalError::param(
@@ -404,7 +408,12 @@ impl Dbscan {
 
     /// Clusters a set of cells `(col, row)` of `geometry`.
     ///
-    /// Duplicated cells count once. Errors on bad parameters or a cell outside the grid.
+    /// Duplicated cells count once.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] on bad parameters,
+    /// [`EvalError::CellOutsideGrid`] on a cell outside `geometry`.
     pub fn cluster(
         &self,
         geometry: &GridGeometry,
@@ -427,6 +436,12 @@ impl Dbscan {
     }
 
     /// Clusters the cells of `raster` whose value satisfies `select`.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] on bad parameters.
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_eval::Dbscan;

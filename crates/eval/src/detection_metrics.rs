@@ -224,7 +224,11 @@ pub struct DetectionAccumulator {
 }
 
 impl DetectionAccumulator {
-    /// An empty accumulator; errors on a bad gate.
+    /// An empty accumulator.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] on a bad gate (see [`Gate::validate`](crate::Gate::validate)).
     pub fn new(gate: Gate) -> Result<Self, EvalError> {
         gate.validate_matching()?;
         Ok(DetectionAccumulator {
@@ -235,7 +239,11 @@ impl DetectionAccumulator {
         })
     }
 
-    /// Scores one frame and adds it to the totals. Errors (naming the frame) on a non-finite position.
+    /// Scores one frame and adds it to the totals.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::NonFinite`] (naming the frame) on a non-finite position.
     pub fn add_frame(
         &mut self,
         frame: u64,
@@ -252,6 +260,12 @@ impl DetectionAccumulator {
     /// negative. So an object detected near both a real and an ignored one is
     /// still matched by distance, never dropped beforehand.
     ///
+    /// # Errors
+    ///
+    /// As [`DetectionAccumulator::add_frame`].
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_eval::{DetectionAccumulator, Gate};
     /// let mut acc = DetectionAccumulator::new(Gate::default()).unwrap();
@@ -260,6 +274,10 @@ impl DetectionAccumulator {
     ///     &[[0.3, 0.0], [10.4, 0.0], [30.0, 0.0]]).unwrap();
     /// assert_eq!((row.scores.tp, row.scores.fp, row.scores.fn_, row.ignored), (1, 1, 0, 1));
     /// ```
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the `expect` reads the row pushed just before"
+    )]
     pub fn add_frame_ignoring(
         &mut self,
         frame: u64,
@@ -308,6 +326,11 @@ impl DetectionAccumulator {
 }
 
 /// Scores a sequence of `(frame, truth positions, detected positions)`.
+///
+/// # Errors
+///
+/// [`EvalError::InvalidParameter`] on a bad gate, [`EvalError::NonFinite`] on a non-finite
+/// position (naming the frame).
 pub fn evaluate_detections<'a>(
     frames: impl IntoIterator<Item = (u64, &'a [[f64; 2]], &'a [[f64; 2]])>,
     gate: Gate,

@@ -89,6 +89,14 @@ pub struct HotaAlpha {
 ///
 /// `gate` is in metres, finite and `> 0` (what [`Gate::validate`](crate::Gate::validate) checks).
 ///
+/// # Errors
+///
+/// [`EvalError::InvalidParameter`] if frame indices are not strictly increasing
+/// or the gate is bad, [`EvalError::NonFinite`] on a non-finite position,
+/// [`EvalError::DuplicateId`] if an id appears twice on one side of a frame.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::{hota, Tracked, TrackingFrame};
 /// let f = |frame, d: f64| TrackingFrame {

@@ -35,6 +35,14 @@ pub struct Identity {
 
 /// IDF1, IDP, IDR over frames (strictly increasing frame indices).
 ///
+/// # Errors
+///
+/// [`EvalError::InvalidParameter`] if frame indices are not strictly increasing
+/// or the gate is bad, [`EvalError::NonFinite`] on a non-finite position,
+/// [`EvalError::DuplicateId`] if an id appears twice on one side of a frame.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::{identity, Gate, Tracked, TrackingFrame};
 /// let f = |frame, h: u64| TrackingFrame {

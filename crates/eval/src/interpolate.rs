@@ -145,9 +145,14 @@ pub const TIME_TOLERANCE: f64 = 1e-6;
 
 /// Interpolates key-frame boxes to the given frames, by frame index.
 ///
-/// Output boxes carry the target frame and an interpolated time. Errors on a
-/// non-finite number in a key (naming the key's index) and on two keys of one
-/// object at one frame.
+/// Output boxes carry the target frame and an interpolated time.
+///
+/// # Errors
+///
+/// [`EvalError::NonFinite`] on a non-finite number in a key (naming the key's
+/// index), [`EvalError::DuplicateBox`] on two keys of one object at one frame.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_eval::interpolate::interpolate_frames;
@@ -183,9 +188,15 @@ pub fn interpolate_frames(
 /// frame is not lost to rounding); of several keys within the tolerance, the
 /// nearest (so keys closer together than the tolerance each keep their own
 /// box at their own time). Beyond the first and last keys there is no
-/// extrapolation. Errors on a non-finite frame time, on a non-finite number in
-/// a key (naming the key's index, id and frame) and on two keys of one object
-/// at one time or frame.
+/// extrapolation.
+///
+/// # Errors
+///
+/// [`EvalError::NonFinite`] on a non-finite frame time or a non-finite number in
+/// a key (naming the key's index, id and frame), [`EvalError::DuplicateBox`] on
+/// two keys of one object at one time or frame.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_eval::interpolate::interpolate_times;

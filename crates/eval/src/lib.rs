@@ -15,6 +15,7 @@
 //! - [`Visibility`] records the returns on truth objects, for the observable-truth protocol.
 //!
 //! Units: metres, ENU, right-handed; headings in radians from +x.
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

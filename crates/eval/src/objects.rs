@@ -69,6 +69,12 @@ pub fn objects_of(clustering: &Clustering) -> Vec<Object> {
 
 /// Clusters the cells of `raster` that satisfy `select` and returns the objects.
 ///
+/// # Errors
+///
+/// [`EvalError::InvalidParameter`] on bad DBSCAN parameters.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::{extract_objects, is_dynamic, Dbscan};
 /// use cogrid_dst_core::FocalSet;

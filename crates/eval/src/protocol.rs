@@ -31,12 +31,20 @@ pub struct Protocol {
 
 impl Protocol {
     /// A fresh accumulator with this protocol's gate.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] on a bad gate.
     pub fn accumulator(&self) -> Result<DetectionAccumulator, EvalError> {
         DetectionAccumulator::new(self.gate)
     }
 
-    /// Filters one frame by the ROI and adds it to `acc`. Errors (naming the
-    /// frame) on a non-finite object or truth centre, inside the ROI or not.
+    /// Filters one frame by the ROI and adds it to `acc`.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::NonFinite`] (naming the frame) on a non-finite object or truth
+    /// centre, inside the ROI or not.
     pub fn add_frame(
         &self,
         acc: &mut DetectionAccumulator,
@@ -50,6 +58,10 @@ impl Protocol {
     /// As [`Protocol::add_frame`], with "don't care" truth `ignored` (see
     /// [`DetectionAccumulator::add_frame_ignoring`]); the ROI filters it as it
     /// filters the truth.
+    ///
+    /// # Errors
+    ///
+    /// As [`Protocol::add_frame`].
     pub fn add_frame_ignoring(
         &self,
         acc: &mut DetectionAccumulator,
@@ -65,6 +77,10 @@ impl Protocol {
 
     /// As [`Protocol::add_frame`], for bare centres (ENU m): e.g. static objects
     /// of a background map against static truth, as one "frame".
+    ///
+    /// # Errors
+    ///
+    /// As [`Protocol::add_frame`].
     pub fn add_points(
         &self,
         acc: &mut DetectionAccumulator,
@@ -76,6 +92,10 @@ impl Protocol {
     }
 
     /// As [`Protocol::add_points`], with "don't care" truth `ignored`.
+    ///
+    /// # Errors
+    ///
+    /// As [`Protocol::add_frame`].
     pub fn add_points_ignoring(
         &self,
         acc: &mut DetectionAccumulator,
@@ -104,6 +124,11 @@ impl Protocol {
     ///
     /// Only the frames given are evaluated (pass an empty list for a frame
     /// without objects); truth at other frames is not looked at.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::InvalidParameter`] on a bad gate, [`EvalError::NonFinite`] on a non-finite
+    /// centre (naming the frame).
     pub fn evaluate<'a>(
         &self,
         frames: impl IntoIterator<Item = (u64, &'a [Object])>,

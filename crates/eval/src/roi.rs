@@ -48,10 +48,16 @@ pub enum RoiMode {
 }
 
 impl Roi {
-    /// A polygon; errors on a non-finite coordinate, fewer than three distinct
-    /// vertices, or no area (all vertices on one line, within the rounding of
-    /// their coordinates). A closing vertex equal to the first is dropped;
-    /// other repeated vertices are kept.
+    /// A polygon; a closing vertex equal to the first is dropped, other repeated
+    /// vertices are kept. It must have an area (not all vertices on one line,
+    /// within the rounding of their coordinates).
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::BadRoi`] on a non-finite coordinate, fewer than three distinct
+    /// vertices, or no area.
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_eval::Roi;
@@ -97,6 +103,10 @@ impl Roi {
     }
 
     /// Reads `{"polygon": [[x, y], ...]}` from a JSON file.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::Io`] if the file cannot be read, then as [`Roi::parse`] (with the file named).
     pub fn read(path: impl AsRef<Path>) -> Result<Roi, EvalError> {
         let path = path.as_ref();
         let text = crate::error::read_text(path)?;
@@ -110,6 +120,10 @@ impl Roi {
     }
 
     /// Parses `{"polygon": [[x, y], ...]}` (a leading byte-order mark is skipped).
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::BadRoi`] on malformed JSON or a polygon [`Roi::new`] rejects.
     pub fn parse(text: &str) -> Result<Roi, EvalError> {
         let text = crate::error::strip_bom(text);
         let f: RoiFile = serde_json::from_str(text).map_err(|e| EvalError::BadRoi {

@@ -114,6 +114,10 @@ pub(crate) const COLUMNS: [&str; 10] = [
 ];
 
 /// Reads boxes from a CSV file (format in the module doc).
+///
+/// # Errors
+///
+/// [`EvalError::Io`] if the file cannot be read, then as [`parse_csv`].
 pub fn read_csv(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
     let path = path.as_ref();
     let text = read_text(path)?;
@@ -121,6 +125,13 @@ pub fn read_csv(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
 }
 
 /// Parses CSV text; `path` only names the source in errors.
+///
+/// # Errors
+///
+/// [`EvalError::Parse`] naming `path` and the line (a bad header, a missing or
+/// non-numeric field, a non-finite number).
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_eval::truth::parse_csv;
@@ -293,6 +304,12 @@ const STATIC_COLUMNS: [&str; 9] = [
 
 /// Parses static-object CSV text; `path` only names the source in errors.
 ///
+/// # Errors
+///
+/// [`EvalError::Parse`] naming `path` and the line.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::truth::parse_static_csv;
 /// let text = "id,class,x,y,heading,length,width,present_from,present_to\n\
@@ -330,6 +347,10 @@ pub fn parse_static_csv(text: &str, path: &Path) -> Result<Vec<StaticTruth>, Eva
 }
 
 /// Reads static objects from a CSV file (format in [`StaticTruth`]).
+///
+/// # Errors
+///
+/// [`EvalError::Io`] if the file cannot be read, then as [`parse_static_csv`].
 pub fn read_static_csv(path: impl AsRef<Path>) -> Result<Vec<StaticTruth>, EvalError> {
     let path = path.as_ref();
     let text = read_text(path)?;
@@ -344,6 +365,10 @@ enum JsonBoxes {
 }
 
 /// Reads boxes from a JSON file (an array of boxes, or `{"boxes": [...]}`).
+///
+/// # Errors
+///
+/// [`EvalError::Io`] if the file cannot be read, then as [`parse_json`].
 pub fn read_json(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
     let path = path.as_ref();
     let text = read_text(path)?;
@@ -354,6 +379,13 @@ pub fn read_json(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
 ///
 /// A box that cannot be read is named by its index in the list, its frame and
 /// id when it has them, and the field at fault:
+///
+/// # Errors
+///
+/// [`EvalError::BadBox`] naming the box and the field at fault (see below),
+/// [`EvalError::Parse`] on text that is not JSON.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_eval::truth::parse_json;
@@ -384,6 +416,10 @@ pub fn parse_json(text: &str, path: &Path) -> Result<Vec<TruthBox>, EvalError> {
 }
 
 /// Reads boxes from a file, choosing the format by extension (`.json`, else CSV).
+///
+/// # Errors
+///
+/// As [`read_json`] or [`read_csv`].
 pub fn read(path: impl AsRef<Path>) -> Result<Vec<TruthBox>, EvalError> {
     let path = path.as_ref();
     if path
@@ -413,7 +449,11 @@ pub struct TruthSequence {
 }
 
 impl TruthSequence {
-    /// Groups boxes by frame; errors if one id has two boxes in a frame.
+    /// Groups boxes by frame.
+    ///
+    /// # Errors
+    ///
+    /// [`EvalError::DuplicateId`] if one id has two boxes in a frame.
     pub fn from_boxes(boxes: impl IntoIterator<Item = TruthBox>) -> Result<Self, EvalError> {
         let mut frames: std::collections::BTreeMap<u64, Vec<TruthBox>> = Default::default();
         for b in boxes {

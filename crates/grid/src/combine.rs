@@ -187,9 +187,12 @@ where
 }
 
 /// Runs `f(cell_of_a, cell_of_b)` on every cell of the overlap of `a` and `b`
-/// (cells of `a` outside it are untouched) and returns the overlap. Errors if
-/// the grids are not on one lattice, or with the first error `f` returns (then
-/// `a` may be partly updated).
+/// (cells of `a` outside it are untouched) and returns the overlap.
+///
+/// # Errors
+///
+/// [`GridError::LatticeMismatch`] if the grids are not on one lattice;
+/// the first error of `f` (then `a` may be partly updated).
 pub fn try_zip_overlap<A, B, E, F>(
     a: &mut Raster<A>,
     b: &Raster<B>,
@@ -216,6 +219,12 @@ where
 
 /// Infallible [`try_zip_overlap`]: `f(cell_of_a, cell_of_b)` over the overlap.
 ///
+/// # Errors
+///
+/// [`GridError::LatticeMismatch`] if the grids are not on one lattice.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_grid::{combine::zip_overlap, GridGeometry, Raster};
 /// let a_geo = GridGeometry::new(0.0, 0.0, 1.0, 3, 1).unwrap();
@@ -239,8 +248,14 @@ where
 
 /// Fuses `b` into `a` in place: every cell of `a` inside `b` becomes
 /// `rule(a, b)`; cells of `a` outside `b` are unchanged; `a` keeps its
-/// geometry. Errors on a lattice mismatch or a rule error (then `a` may be
-/// partly fused).
+/// geometry.
+///
+/// # Errors
+///
+/// [`GridError::LatticeMismatch`] if the grids are not on one lattice, or the
+/// rule's error (then `a` may be partly fused).
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{rules::MapPriority, FocalSet};
@@ -262,6 +277,10 @@ pub fn combine_in_place<T: Fusable, R: Rule + ?Sized>(
 
 /// `rule(a, b)` as a new grid of `a`'s geometry (cells of `a` outside `b` are
 /// copied). Same as cloning `a` and [`combine_in_place`].
+///
+/// # Errors
+///
+/// As [`combine_in_place`]: a lattice mismatch or the rule's error.
 pub fn combine<T: Fusable, R: Rule + ?Sized>(
     a: &Raster<T>,
     b: &Raster<T>,
@@ -275,6 +294,11 @@ pub fn combine<T: Fusable, R: Rule + ?Sized>(
 /// Writes `rule(a, b)` into `out`, which must have `a`'s size (its geometry is
 /// set to `a`'s); reuses `out`'s buffer, streaming `a` and `b` once. Cells of
 /// `a` outside `b` are copied.
+///
+/// # Errors
+///
+/// [`GridError::SizeMismatch`] if `out` and `a` differ in size, [`GridError::LatticeMismatch`] if the grids are not on one lattice,
+/// or the rule's error.
 pub fn combine_into<T: Fusable, R: Rule + ?Sized>(
     out: &mut Raster<T>,
     a: &Raster<T>,
@@ -324,6 +348,13 @@ pub fn combine_into<T: Fusable, R: Rule + ?Sized>(
 /// no grid covers are vacuous. Correct for any rule (vacuous need not be its
 /// neutral element: the first covering grid's cell is copied, not combined).
 /// Every grid must be on `target`'s lattice.
+///
+/// # Errors
+///
+/// [`GridError::LatticeMismatch`] if a grid is not on `target`'s lattice, or
+/// the rule's error.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{rules::Conjunctive, FocalSet};

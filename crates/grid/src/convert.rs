@@ -26,9 +26,13 @@ pub fn to_dense(grid: &CategoricalGrid) -> MassGrid {
     grid.map(|s| Mass::categorical(*s))
 }
 
-/// Dense → categorical, exactly: errors on the first (row-major) cell that is
-/// not categorical. Use [`decisions`](crate::decision::decisions) to label
-/// graded masses instead.
+/// Dense → categorical, exactly. Use [`decisions`](crate::decision::decisions)
+/// to label graded masses instead.
+///
+/// # Errors
+///
+/// [`GridError::NotCategorical`] naming the first (row-major) cell that is not
+/// categorical.
 pub fn to_categorical(grid: &MassGrid) -> Result<CategoricalGrid, GridError> {
     let w = grid.width().max(1);
     if let Some(i) = grid
@@ -55,8 +59,12 @@ pub fn coarsen_set(set: FocalSet) -> Option<MapSet> {
     (set.contains(FocalSet::F) == set.contains(FocalSet::D)).then(|| MapSet::coarsen_outer(set))
 }
 
-/// A categorical grid on Θ back to Θ_M; errors on the first (row-major) cell
-/// whose set is not a refined map set (F without D, or D without F).
+/// A categorical grid on Θ back to Θ_M.
+///
+/// # Errors
+///
+/// [`GridError::NotMapSet`] naming the first (row-major) cell whose set is not a
+/// refined map set (F without D, or D without F).
 pub fn coarsen_to_map(grid: &CategoricalGrid) -> Result<MapGrid, GridError> {
     let w = grid.width().max(1);
     if let Some(i) = grid.cells().iter().position(|s| coarsen_set(*s).is_none()) {

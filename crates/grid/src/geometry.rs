@@ -118,7 +118,12 @@ pub struct GridGeometry {
 }
 
 impl GridGeometry {
-    /// A geometry; errors on a non-positive or non-finite resolution or origin.
+    /// A geometry: lower-left corner (ENU m), cell side (m), columns and rows.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] on a non-positive or non-finite resolution, or a
+    /// non-finite origin.
     pub fn new(
         origin_x: f64,
         origin_y: f64,

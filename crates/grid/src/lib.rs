@@ -35,6 +35,7 @@
 //! let fused = combine::combine(&a, &b, &Conjunctive).unwrap();
 //! assert!(fused.cells().iter().all(|&s| s == FocalSet::D));
 //! ```
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

@@ -90,6 +90,12 @@ impl fmt::Display for Window {
 impl<T> Raster<T> {
     /// Rows of window `w`, south to north, each a slice of `w.width` cells.
     ///
+    /// # Errors
+    ///
+    /// [`GridError::WindowOutOfBounds`] if `w` does not fit in the raster.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_grid::{GridGeometry, Raster, Window};
     /// let g = GridGeometry::new(0.0, 0.0, 1.0, 4, 3).unwrap();
@@ -108,6 +114,10 @@ impl<T> Raster<T> {
     }
 
     /// Mutable rows of window `w`, south to north.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::WindowOutOfBounds`] if `w` does not fit in the raster.
     pub fn window_rows_mut(
         &mut self,
         w: Window,
@@ -133,6 +143,12 @@ impl<T: Clone> Raster<T> {
     /// Copies window `w` out as a raster of its own (its geometry is the
     /// window's place in the world, so it stays on the lattice).
     ///
+    /// # Errors
+    ///
+    /// [`GridError::WindowOutOfBounds`] if `w` does not fit in the raster.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_grid::{GridGeometry, Raster, Window};
     /// let g = GridGeometry::new(10.0, 20.0, 0.5, 4, 3).unwrap();
@@ -141,6 +157,10 @@ impl<T: Clone> Raster<T> {
     /// assert_eq!(sub.cells(), &[5, 6, 9, 10]);
     /// assert_eq!((sub.geometry().origin_x, sub.geometry().origin_y), (10.5, 20.5));
     /// ```
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the window was checked, so its cells fill its geometry"
+    )]
     pub fn window(&self, w: Window) -> Result<Raster<T>, GridError> {
         let mut cells = Vec::with_capacity(w.len());
         for row in self.window_rows(w)? {
@@ -151,6 +171,11 @@ impl<T: Clone> Raster<T> {
     }
 
     /// Writes `src` (of exactly `w`'s size) into window `w` of `self`.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::SizeMismatch`] if `src` is not of `w`'s size,
+    /// [`GridError::WindowOutOfBounds`] if `w` does not fit in `self`.
     pub fn write_window(&mut self, w: Window, src: &Raster<T>) -> Result<(), GridError> {
         if src.width() != w.width || src.height() != w.height {
             return Err(GridError::SizeMismatch {

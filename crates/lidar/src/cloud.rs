@@ -84,8 +84,14 @@ impl PointCloud {
     }
 
     /// Keeps the points where `keep[i]` is true, in every per-point field that is
-    /// present; returns how many were removed. Errors (`Err(len)`) if `keep` does
-    /// not have one entry per point.
+    /// present; returns how many were removed.
+    ///
+    /// # Errors
+    ///
+    /// `Err(len)` with `keep`'s length if it does not have one entry per point (the
+    /// cloud is then unchanged).
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_lidar::PointCloud;

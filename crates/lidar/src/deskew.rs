@@ -30,7 +30,12 @@ pub struct PoseTrack {
 
 impl PoseTrack {
     /// A track from times (s, strictly increasing, finite) and poses of the same
-    /// length. `Err` says what is wrong (the caller names the file).
+    /// length.
+    ///
+    /// # Errors
+    ///
+    /// What is wrong, as text (the caller names the file): lengths that differ, no
+    /// pose, a time that is not finite or not after the one before.
     pub fn new(times: Vec<f64>, poses: Vec<Isometry3<f64>>) -> Result<Self, String> {
         if times.len() != poses.len() {
             return Err(format!("{} times but {} poses", times.len(), poses.len()));

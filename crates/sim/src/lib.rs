@@ -33,6 +33,7 @@
 //! Frames and units: ENU metres (x east, y north, z up, right-handed), headings
 //! in radians from +x, times in seconds; scans are in their sensor frame and
 //! poses map sensor → ENU.
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

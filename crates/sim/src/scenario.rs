@@ -10,7 +10,19 @@ use serde::{Deserialize, Serialize};
 use crate::trajectory::Path;
 use crate::SimError;
 
-/// A whole simulated sequence. See the crate docs for an example.
+/// A whole simulated sequence (the crate docs simulate one).
+///
+/// # Examples
+///
+/// ```
+/// use cogrid_sim::Scenario;
+/// let mut sc = Scenario::default();
+/// sc.duration_s = 2.0;
+/// let back = Scenario::from_toml_str(&sc.to_toml_string()).unwrap();
+/// assert_eq!(back, sc);
+/// sc.duration_s = f64::NAN;
+/// assert!(sc.validate().is_err());
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
@@ -325,6 +337,13 @@ pub struct RoadsideUnit {
 impl Scenario {
     /// Parses a scenario from TOML and checks it.
     ///
+    /// # Errors
+    ///
+    /// [`SimError::Toml`] if the text does not parse as a scenario,
+    /// [`SimError::Invalid`] if it fails [`Scenario::validate`].
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_sim::Scenario;
     /// let s = Scenario::default();
@@ -339,6 +358,10 @@ impl Scenario {
     }
 
     /// The scenario as TOML.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "every field of a `Scenario` serialises to TOML"
+    )]
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("a Scenario always serialises")
     }
@@ -349,6 +372,11 @@ impl Scenario {
     }
 
     /// Checks every field; the error names the offending item.
+    ///
+    /// # Errors
+    ///
+    /// [`SimError::Invalid`] naming the offending item (a bad number, overlapping
+    /// road users, vehicles or structures, an unknown sensor, ...).
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |m: String| Err(SimError::Invalid(m));
         let pos = |v: f64| v > 0.0 && v.is_finite();

@@ -113,6 +113,14 @@ fn to_f32(p: &Isometry3<f64>) -> (Vec3, Mat3) {
 
 impl Simulator {
     /// Checks the scenario and prepares the world.
+    ///
+    /// # Errors
+    ///
+    /// [`SimError::Invalid`] if the scenario fails [`Scenario::validate`].
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "sensor names were checked by `Scenario::validate` first"
+    )]
     pub fn new(scenario: &Scenario) -> Result<Simulator, SimError> {
         scenario.validate()?;
         let mut sc = scenario.clone();
@@ -208,6 +216,10 @@ impl Simulator {
     }
 
     /// Exact sensor → ENU pose of a source at time `t`.
+    ///
+    /// # Panics
+    ///
+    /// If `source` is not one of this simulator's [`Simulator::sources`].
     pub fn true_pose(&self, source: SourceId, t: f64) -> Isometry3<f64> {
         match &self.sources[source.0 as usize].mount {
             Mount::Roadside { pose } => *pose,
@@ -234,6 +246,10 @@ impl Simulator {
     /// The GNSS/INS pose of a source at frame `k`: the true pose with the
     /// configured noise (fresh per frame for vehicles, a fixed calibration
     /// error for roadside units).
+    ///
+    /// # Panics
+    ///
+    /// If `source` is not one of this simulator's [`Simulator::sources`].
     pub fn noisy_pose(&self, source: SourceId, k: usize) -> Isometry3<f64> {
         let truth = self.true_pose(source, self.frame_time(k));
         let src = &self.sources[source.0 as usize];

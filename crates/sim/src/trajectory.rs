@@ -158,6 +158,16 @@ pub struct Plan {
 
 impl Path {
     /// Checks the path and builds its timeline; errors say what is wrong.
+    ///
+    /// # Errors
+    ///
+    /// What is wrong, as text (the scenario names the road user): fewer than two
+    /// waypoints, coinciding or non-finite ones, a speed or acceleration ≤ 0, a
+    /// non-finite start time.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the cumulative lengths start with one element"
+    )]
     pub fn plan(&self) -> Result<Plan, String> {
         let n = self.waypoints.len();
         if n < 2 {

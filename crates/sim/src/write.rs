@@ -60,6 +60,13 @@ pub struct ReturnsRow {
 /// ([`RETURNS_HEADER`]), the per-object return counts of every frame
 /// ([`FrameTruth::returns`], sources by name).
 ///
+/// # Errors
+///
+/// [`SimError::Io`] naming the file that cannot be written, [`SimError::Lidar`]
+/// from the recording writer.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_sim::{write_recording, Scenario, Simulator};
 /// use cogrid_lidar::formats::recording::Recording;
@@ -131,6 +138,10 @@ fn box_rows(out: &mut String, t: &FrameTruth) {
 /// Writes the truth folder (`boxes.csv`, `keyframes.csv`, `roi.json`,
 /// `static_objects.csv`, `scenario.toml`); no ray casting involved, so no
 /// `returns.csv` (only [`write_recording`] writes it).
+///
+/// # Errors
+///
+/// [`SimError::Io`] naming the file that cannot be written.
 pub fn write_truth(sim: &Simulator, dir: impl AsRef<Path>) -> Result<(), SimError> {
     let dir = dir.as_ref();
     std::fs::create_dir_all(dir).map_err(|e| SimError::io(dir, e))?;
@@ -194,6 +205,11 @@ fn num<T: std::str::FromStr>(path: &Path, line: usize, s: &str) -> Result<T, Sim
 }
 
 /// Reads `boxes.csv` or `keyframes.csv` back into per-frame truths (frames in file order).
+///
+/// # Errors
+///
+/// [`SimError::Io`] if the file cannot be read, [`SimError::Malformed`] naming it
+/// (and the line) if its content is not what [`write_truth`] writes.
 pub fn read_boxes_csv(path: impl AsRef<Path>) -> Result<Vec<FrameTruth>, SimError> {
     let path = path.as_ref();
     let mut out: Vec<FrameTruth> = Vec::new();
@@ -233,6 +249,11 @@ pub fn read_boxes_csv(path: impl AsRef<Path>) -> Result<Vec<FrameTruth>, SimErro
 }
 
 /// Reads `returns.csv` (rows in file order).
+///
+/// # Errors
+///
+/// [`SimError::Io`] if the file cannot be read, [`SimError::Malformed`] naming it
+/// (and the line) if its content is not what [`write_recording`] writes.
 pub fn read_returns_csv(path: impl AsRef<Path>) -> Result<Vec<ReturnsRow>, SimError> {
     let path = path.as_ref();
     csv_rows(path, RETURNS_HEADER)?
@@ -256,6 +277,11 @@ pub fn read_returns_csv(path: impl AsRef<Path>) -> Result<Vec<ReturnsRow>, SimEr
 }
 
 /// Reads `static_objects.csv`.
+///
+/// # Errors
+///
+/// [`SimError::Io`] if the file cannot be read, [`SimError::Malformed`] naming it
+/// (and the line) if its content is not what [`write_truth`] writes.
 pub fn read_static_objects_csv(path: impl AsRef<Path>) -> Result<Vec<StaticObject>, SimError> {
     let path = path.as_ref();
     csv_rows(path, STATIC_HEADER)?
@@ -277,6 +303,11 @@ pub fn read_static_objects_csv(path: impl AsRef<Path>) -> Result<Vec<StaticObjec
 }
 
 /// Reads `roi.json` (`{"polygon": [[x, y], ...]}`).
+///
+/// # Errors
+///
+/// [`SimError::Io`] if the file cannot be read, [`SimError::Malformed`] naming it
+/// (and the line) if its content is not what [`write_truth`] writes.
 pub fn read_roi_json(path: impl AsRef<Path>) -> Result<Vec<[f64; 2]>, SimError> {
     #[derive(serde::Deserialize)]
     struct Roi {

@@ -157,6 +157,10 @@ fn non_negative(name: &'static str, v: f64) -> Result<(), TrackError> {
 
 impl TrackConfig {
     /// Checks every value; the error names the first bad one.
+    ///
+    /// # Errors
+    ///
+    /// [`TrackError::InvalidParameter`] naming the first bad value.
     pub fn validate(&self) -> Result<(), TrackError> {
         positive("cluster_eps", self.cluster_eps)?;
         if self.cluster_min_points == 0 {

@@ -14,6 +14,12 @@ pub const TRACKS_HEADER: &str =
 
 /// Writes `rows` as `tracks.csv`; bit `s` of a row's `sources` is named `sources[s]`.
 ///
+/// # Errors
+///
+/// The writer's I/O error.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_track::{read_tracks_csv, write_tracks_csv, ObjectClass, OrientedBox, TrackRow};
 /// let row = TrackRow {
@@ -68,6 +74,11 @@ pub fn write_tracks_csv(
 /// Reads `tracks.csv` text (`path` names it in errors); returns the rows and
 /// the source names in order of first appearance (bit `s` of `sources` is
 /// the `s`-th name). Columns are found by name, so extra columns are allowed.
+///
+/// # Errors
+///
+/// [`TrackError::File`] naming `path` and the line: a missing column or a
+/// malformed field.
 pub fn read_tracks_csv(
     text: &str,
     path: &Path,
@@ -187,6 +198,10 @@ pub fn read_tracks_csv(
 }
 
 /// Reads a `tracks.csv` file (see [`read_tracks_csv`]).
+///
+/// # Errors
+///
+/// [`TrackError::File`] if the file cannot be read, then as [`read_tracks_csv`].
 pub fn read_tracks_file(
     path: impl AsRef<Path>,
 ) -> Result<(Vec<TrackRow>, Vec<String>), TrackError> {

@@ -33,6 +33,7 @@
 //!
 //! Units: metres, ENU (x east, y north), right-handed; headings in radians,
 //! yaw of the length axis from +x, counter-clockwise, in (−π, π]; times in seconds.
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

@@ -499,6 +499,11 @@ impl<M: MotionModel> Filter<M> {
     /// and its standard deviation per axis (m/s, > 0). For [`ConstantTurn`]
     /// the speed and course come from `velocity`, the turn rate starts at 0
     /// with σ = [`INITIAL_YAW_RATE_SIGMA`].
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::NonFinite`] or [`MotionError::NotPositiveDefinite`] on a
+    /// non-finite measurement or velocity, or a `velocity_sigma` that is not > 0.
     pub fn new(
         model: M,
         first: &Measurement,
@@ -525,6 +530,11 @@ impl<M: MotionModel> Filter<M> {
     }
 
     /// Predicts to `time` (≥ the current time).
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::TimeNotIncreasing`] if `time` is before the current time,
+    /// [`MotionError::NonFinite`] if it is not finite.
     pub fn predict(&mut self, time: f64) -> Result<(), MotionError> {
         dispatch!(&mut self.core, d, kf => {
             *kf = kf.predicted(d, time)?.0;
@@ -534,6 +544,12 @@ impl<M: MotionModel> Filter<M> {
 
     /// Predicts to `m.time` if needed, then updates with `m`. On error the
     /// filter is unchanged.
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::NonFinite`] on a non-finite input, [`MotionError::TimeNotIncreasing`]
+    /// if time goes backwards, [`MotionError::NotPositiveDefinite`] on a covariance that
+    /// is not positive (semi)definite; the filter is then unchanged.
     pub fn update(&mut self, m: &Measurement) -> Result<(), MotionError> {
         let (z, r) = measurement(m)?;
         dispatch!(&mut self.core, d, kf => {
@@ -671,6 +687,15 @@ fn run<M: MotionModel>(
 /// the first must be [`Step::Measured`]); one smoothed [`State`] per step, in
 /// order, gaps ([`Step::Predict`]) filled by the smoother.
 ///
+/// # Errors
+///
+/// [`MotionError::NoMeasurement`] if `steps` is empty or does not start with a
+/// measurement; [`MotionError::NonFinite`] on a non-finite input, [`MotionError::TimeNotIncreasing`]
+/// if time goes backwards, [`MotionError::NotPositiveDefinite`] on a covariance that
+/// is not positive (semi)definite.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_track::motion::{smooth, ConstantVelocity, Measurement, Step};
 /// let r = [[1e-4, 0.0], [0.0, 1e-4]];
@@ -689,6 +714,12 @@ pub fn smooth<M: MotionModel>(
 }
 
 /// The forward (filtered) states of [`smooth`]'s first pass, one per step.
+///
+/// # Errors
+///
+/// As [`smooth`].
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_track::motion::{filter, ConstantVelocity, Measurement, Step};

@@ -157,6 +157,12 @@ pub struct StaticBox {
 /// The static objects of a background map: DBSCAN clusters of its S cells,
 /// each split into single objects by [`split_oversized`] (gap `dbscan.eps`).
 ///
+/// # Errors
+///
+/// [`crate::TrackError::Eval`] on bad DBSCAN parameters.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_dst_core::MapSet;
 /// use cogrid_eval::Dbscan;

@@ -94,7 +94,12 @@ pub struct Tracker {
 }
 
 impl Tracker {
-    /// A tracker; errors on an invalid configuration.
+    /// A tracker for `cfg`.
+    ///
+    /// # Errors
+    ///
+    /// [`TrackError::InvalidParameter`] on an invalid configuration
+    /// ([`TrackConfig::validate`]).
     pub fn new(cfg: &TrackConfig) -> Result<Self, TrackError> {
         cfg.validate()?;
         Ok(Tracker {
@@ -121,6 +126,16 @@ impl Tracker {
     }
 
     /// Reads one frame. Frames must come in increasing time.
+    ///
+    /// # Errors
+    ///
+    /// [`TrackError::FrameOrder`] if the frame's time is not after the previous
+    /// one, [`TrackError::NonFinite`] on a non-finite input, [`TrackError::Eval`] or
+    /// [`TrackError::Motion`] from the clustering or a track's filter.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the `expect` reads a pair the gated assignment allowed"
+    )]
     pub fn step(&mut self, input: &FrameInput<'_>) -> Result<(), TrackError> {
         if !input.time.is_finite() {
             return Err(TrackError::NonFinite {
@@ -693,6 +708,10 @@ impl Tracker {
     }
 
     /// Ends every track and smooths them: see the module doc of `smooth`.
+    ///
+    /// # Errors
+    ///
+    /// [`TrackError::Motion`] if a track's smoothing fails.
     pub fn finish(mut self) -> Result<Tracks, TrackError> {
         for t in std::mem::take(&mut self.live) {
             if t.confirmed {

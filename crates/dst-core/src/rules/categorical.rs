@@ -19,7 +19,10 @@ use super::{check_lengths, Rule};
 use crate::{FocalSet, MassError};
 
 /// `out[i] = a[i] ∩ b[i]`: conjunctive combination of binary masses.
-/// Errors with [`MassError::LengthMismatch`] if lengths differ.
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
 pub fn conjunctive_slice(
     a: &[FocalSet],
     b: &[FocalSet],
@@ -33,7 +36,10 @@ pub fn conjunctive_slice(
 }
 
 /// `acc[i] = acc[i] ∩ b[i]`: fuse one more binary grid into an accumulator.
-/// Errors with [`MassError::LengthMismatch`] if lengths differ.
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
 pub fn conjunctive_assign(acc: &mut [FocalSet], b: &[FocalSet]) -> Result<(), MassError> {
     check_lengths(acc.len(), b.len(), acc.len())?;
     for (o, &y) in acc.iter_mut().zip(b) {
@@ -43,7 +49,10 @@ pub fn conjunctive_assign(acc: &mut [FocalSet], b: &[FocalSet]) -> Result<(), Ma
 }
 
 /// `out[i] = a[i] ∪ b[i]`: disjunctive combination of binary masses.
-/// Errors with [`MassError::LengthMismatch`] if lengths differ.
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
 pub fn disjunctive_slice(
     a: &[FocalSet],
     b: &[FocalSet],
@@ -58,7 +67,12 @@ pub fn disjunctive_slice(
 
 /// `out[i]` = map-priority combination of the map's `map[i]` with the
 /// observation `obs[i]`: `map[i] ∩ obs[i]`, or `map[i]` where they are disjoint.
-/// Errors with [`MassError::LengthMismatch`] if lengths differ.
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{rules::categorical, FocalSet};

@@ -78,6 +78,12 @@ pub fn conjunctive_portable(a: &Mass, b: &Mass) -> Mass {
 /// Batch conjunctive combination: `out[i] = a[i] ∩ b[i]` (one AVX2 dispatch for
 /// the whole slice). Errors with [`MassError::LengthMismatch`] if lengths differ.
 ///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_dst_core::{rules, FocalSet, Mass};
 /// let a = [Mass::categorical(FocalSet::O); 4];
@@ -93,7 +99,10 @@ pub fn conjunctive_slice(a: &[Mass], b: &[Mass], out: &mut [Mass]) -> Result<(),
 }
 
 /// In-place batch conjunctive combination: `acc[i] = acc[i] ∩ b[i]`.
-/// Errors with [`MassError::LengthMismatch`] if lengths differ.
+///
+/// # Errors
+///
+/// [`MassError::LengthMismatch`] if the slices' lengths differ.
 pub fn conjunctive_assign(acc: &mut [Mass], b: &[Mass]) -> Result<(), MassError> {
     check_lengths(acc.len(), b.len(), acc.len())?;
     mobius::conjunctive_assign(acc, b);

@@ -42,6 +42,11 @@ impl Rule for Dempster {
 
 /// Dempster's rule (see [`Dempster`]). The divisor is the computed
 /// non-conflicting mass Σ_{A≠∅} m₁∩₂(A), so the result sums to 1 up to rounding.
+///
+/// # Errors
+///
+/// [`MassError::TotalConflict`] if the masses are totally conflicting (no
+/// non-conflicting mass is left to normalise by).
 pub fn dempster(a: &Mass, b: &Mass) -> Result<Mass, MassError> {
     let mut m = *conjunctive(a, b).as_array();
     let mut rest = sum_non_empty(&m);

@@ -11,6 +11,12 @@ use crate::{Mass, MassError};
 /// Dubois–Prade, map priority) the order matters. For the conjunctive rule,
 /// [`super::conjunctive_fold`] is faster and more accurate.
 ///
+/// # Errors
+///
+/// The first error of `rule` (e.g. [`MassError::TotalConflict`] for Dempster's).
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_dst_core::{rules::{fold, Conjunctive, Dempster}, FocalSet, Mass};
 /// let ms = [Mass::categorical(FocalSet::O), Mass::categorical(FocalSet::P)];
@@ -31,6 +37,10 @@ where
 }
 
 /// Left fold starting from `init`: ((init ⊕ m₁) ⊕ m₂) ⊕ …
+///
+/// # Errors
+///
+/// The first error of `rule`, as [`fold`].
 pub fn fold_from<'a, R, I>(rule: &R, init: Mass, masses: I) -> Result<Mass, MassError>
 where
     R: Rule + ?Sized,

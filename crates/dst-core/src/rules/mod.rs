@@ -75,8 +75,17 @@ pub const COMBINATION_TOLERANCE: f32 = 2e-6;
 /// ```
 pub trait Rule: Send + Sync {
     /// Combines two dense masses.
+    ///
+    /// # Errors
+    ///
+    /// Whatever the rule rejects: [`MassError::TotalConflict`] for a normalised
+    /// rule on totally conflicting masses; the unnormalised rules never fail.
     fn combine(&self, a: &Mass, b: &Mass) -> Result<Mass, MassError>;
     /// Combines two categorical masses (all mass on one set each); the result is categorical.
+    ///
+    /// # Errors
+    ///
+    /// As [`Rule::combine`].
     fn combine_categorical(&self, a: FocalSet, b: FocalSet) -> Result<FocalSet, MassError>;
     /// The result of combining no mass at all, returned by [`fold`] on an empty
     /// sequence: the vacuous mass unless overridden ([`Disjunctive`] returns

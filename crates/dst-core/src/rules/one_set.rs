@@ -57,6 +57,10 @@ pub fn conjunctive(a: FocalSet, m: &Mass) -> Mass {
 /// a(B) times the one-set kernel of B; otherwise dst-core's rule. Equal to
 /// `MapPriority.combine(a, b)` up to float rounding.
 #[inline]
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "the `expect` follows a count of exactly one non-zero value"
+)]
 pub fn map_priority_dense(a: &Mass, b: &Mass) -> Mass {
     let v = a.as_array();
     let nonzero = v.iter().filter(|&&x| x != 0.0).count();

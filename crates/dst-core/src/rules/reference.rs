@@ -77,6 +77,10 @@ pub fn map_priority(a: &Mass, b: &Mass) -> Mass {
 
 /// Dempster's rule as a double sum, normalised by the non-conflicting mass
 /// ([`Mass::normalised`]); [`MassError::TotalConflict`] if it is zero.
+///
+/// # Errors
+///
+/// [`MassError::TotalConflict`] if the non-conflicting mass is zero.
 pub fn dempster(a: &Mass, b: &Mass) -> Result<Mass, MassError> {
     conjunctive(a, b).normalised()
 }

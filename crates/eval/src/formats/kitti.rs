@@ -51,6 +51,12 @@ fn default_height(class: &str) -> f64 {
 
 /// Writes boxes as KITTI tracking label lines.
 ///
+/// # Errors
+///
+/// The writer's I/O error.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::formats::{kitti, LabelBox};
 /// let mut out = Vec::new();
@@ -89,6 +95,10 @@ pub fn write(w: &mut impl Write, boxes: &[LabelBox]) -> std::io::Result<()> {
 }
 
 /// Parses KITTI tracking label text; `path` names the source in errors.
+///
+/// # Errors
+///
+/// [`EvalError::Parse`] naming `path` and the line of a malformed line.
 pub fn parse(text: &str, path: &Path) -> Result<Vec<LabelBox>, EvalError> {
     let mut out = Vec::new();
     for (i, line) in crate::error::strip_bom(text).lines().enumerate() {
@@ -141,6 +151,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<LabelBox>, EvalError> {
 }
 
 /// Reads a KITTI tracking label file.
+///
+/// # Errors
+///
+/// [`EvalError::Io`] if the file cannot be read, then as [`parse`].
 pub fn read(path: impl AsRef<Path>) -> Result<Vec<LabelBox>, EvalError> {
     let path = path.as_ref();
     parse(&crate::error::read_text(path)?, path)

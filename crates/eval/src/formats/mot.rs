@@ -22,6 +22,12 @@ use crate::EvalError;
 
 /// Writes boxes as MOTChallenge-style CSV lines.
 ///
+/// # Errors
+///
+/// The writer's I/O error.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_eval::formats::{mot, LabelBox};
 /// let mut out = Vec::new();
@@ -51,6 +57,10 @@ pub fn write(w: &mut impl Write, boxes: &[LabelBox]) -> std::io::Result<()> {
 }
 
 /// Parses MOTChallenge-style CSV text; `path` names the source in errors.
+///
+/// # Errors
+///
+/// [`EvalError::Parse`] naming `path` and the line of a malformed line.
 pub fn parse(text: &str, path: &Path) -> Result<Vec<LabelBox>, EvalError> {
     let mut out = Vec::new();
     for (i, line) in crate::error::strip_bom(text).lines().enumerate() {
@@ -120,6 +130,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<LabelBox>, EvalError> {
 }
 
 /// Reads a MOTChallenge-style CSV file.
+///
+/// # Errors
+///
+/// [`EvalError::Io`] if the file cannot be read, then as [`parse`].
 pub fn read(path: impl AsRef<Path>) -> Result<Vec<LabelBox>, EvalError> {
     let path = path.as_ref();
     parse(&crate::error::read_text(path)?, path)

@@ -16,6 +16,13 @@ use crate::GridError;
 /// same directory, which is synced and renamed to `path`. On any error the
 /// temporary file is removed and `path` is untouched.
 ///
+/// # Errors
+///
+/// [`GridError::Io`] if the temporary file cannot be created, written, synced
+/// or renamed, or the error `write` returns; `path` is then untouched.
+///
+/// # Examples
+///
 /// ```
 /// use std::io::Write;
 /// let dir = std::env::temp_dir().join(format!("cogrid-atomic-doc-{}", std::process::id()));

@@ -35,16 +35,31 @@ fn save_bytes(grid: &CategoricalGrid, path: &Path, kind: GridKind) -> Result<(),
 }
 
 /// Saves a categorical grid to `path` (`.npy`, `H×W` uint8) and its sidecar.
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be written (naming it); `path` is then
+/// untouched (the write is atomic).
 pub fn save_categorical(grid: &CategoricalGrid, path: impl AsRef<Path>) -> Result<(), GridError> {
     save_bytes(grid, path.as_ref(), GridKind::Categorical)
 }
 
 /// Saves a map grid as its refined sets (`H×W` uint8, P stored as 9 = {F,D}).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be written (naming it); `path` is then
+/// untouched (the write is atomic).
 pub fn save_map(grid: &MapGrid, path: impl AsRef<Path>) -> Result<(), GridError> {
     save_bytes(&convert::refine_map(grid), path.as_ref(), GridKind::Map)
 }
 
 /// Saves a dense grid to `path` (`.npy`, `H×W×16` float32) and its sidecar.
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be written (naming it); `path` is then
+/// untouched (the write is atomic).
 pub fn save_dense(grid: &MassGrid, path: impl AsRef<Path>) -> Result<(), GridError> {
     let path = path.as_ref();
     let g = grid.geometry();
@@ -123,12 +138,24 @@ fn load_bytes(path: &Path, kind: GridKind) -> Result<CategoricalGrid, GridError>
 
 /// Loads a categorical grid saved by [`save_categorical`] (or any tool
 /// writing the same format).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if a file cannot be read, [`GridError::BadFile`] (naming the
+/// file) on a malformed array or sidecar (wrong
+/// dtype or shape, a byte that is not a set of Θ).
 pub fn load_categorical(path: impl AsRef<Path>) -> Result<CategoricalGrid, GridError> {
     load_bytes(path.as_ref(), GridKind::Categorical)
 }
 
 /// Loads a map grid saved by [`save_map`]; a value that is not a refined map
 /// set is an error naming the file.
+///
+/// # Errors
+///
+/// [`GridError::Io`] if a file cannot be read, [`GridError::BadFile`] (naming the
+/// file) on a malformed array or sidecar or a
+/// value that is not a refined map set.
 pub fn load_map(path: impl AsRef<Path>) -> Result<MapGrid, GridError> {
     let path = path.as_ref();
     let refined = load_bytes(path, GridKind::Map)?;
@@ -137,6 +164,16 @@ pub fn load_map(path: impl AsRef<Path>) -> Result<MapGrid, GridError> {
 
 /// Loads a dense grid saved by [`save_dense`]; every cell is validated as a
 /// mass (finite, ≥ 0, summing to 1).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if a file cannot be read, [`GridError::BadFile`] (naming the
+/// file) on a malformed array or sidecar or a
+/// cell that is not a valid mass.
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "the array's shape was checked against the sidecar's geometry"
+)]
 pub fn load_dense(path: impl AsRef<Path>) -> Result<MassGrid, GridError> {
     let path = path.as_ref();
     let (side, arr) = open(path, GridKind::Dense)?;
@@ -156,6 +193,11 @@ pub fn load_dense(path: impl AsRef<Path>) -> Result<MassGrid, GridError> {
 }
 
 /// The geometry recorded in the sidecar of `path` (without reading the array).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the sidecar cannot be read, [`GridError::BadFile`] if it
+/// is malformed or describes a bad geometry.
 pub fn read_geometry(path: impl AsRef<Path>) -> Result<GridGeometry, GridError> {
     Sidecar::read(&sidecar_path(path.as_ref()))?.geometry()
 }

@@ -67,6 +67,10 @@ impl NpyArray {
 }
 
 /// Writes the header of a C-order array of `dtype` and `shape` (format 1.0).
+///
+/// # Errors
+///
+/// The writer's I/O error.
 pub fn write_header<W: Write>(w: &mut W, dtype: Dtype, shape: &[usize]) -> std::io::Result<()> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let shape_txt = match dims.len() {
@@ -90,14 +94,24 @@ pub fn write_header<W: Write>(w: &mut W, dtype: Dtype, shape: &[usize]) -> std::
     w.write_all(dict.as_bytes())
 }
 
-/// Reads an `.npy` file; a malformed header, an unsupported dtype or Fortran
-/// order, and a truncated or over-long data section are errors naming `path`.
+/// Reads an `.npy` file.
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be read, [`GridError::BadFile`] naming
+/// `path` for the rest.
 pub fn read(path: &Path) -> Result<NpyArray, GridError> {
     let bytes = std::fs::read(path).map_err(|e| GridError::io(path, e))?;
     parse(&bytes).map_err(|r| GridError::bad_file(path, r))
 }
 
 /// Decodes `.npy` bytes.
+///
+/// # Errors
+///
+/// What is wrong, as text (the caller names the file): bad magic, a malformed
+/// header, an unsupported dtype or Fortran order, a truncated or over-long data
+/// section.
 pub fn parse(bytes: &[u8]) -> Result<NpyArray, String> {
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err("not an .npy file (bad magic or shorter than its preamble)".into());
@@ -188,6 +202,10 @@ fn dict_value<'a>(header: &'a str, key: &str) -> Result<&'a str, String> {
 }
 
 /// Writes a whole array atomically: header then `data` (already C order, LE).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be written; `path` is then untouched.
 pub fn write(path: &Path, dtype: Dtype, shape: &[usize], data: &[u8]) -> Result<(), GridError> {
     super::atomic::write_atomic(path, |w| {
         write_header(w, dtype, shape)?;

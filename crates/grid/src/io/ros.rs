@@ -59,6 +59,11 @@ pub fn occupancy_grey(set: FocalSet) -> u8 {
 
 /// Writes `yaml_path` and, beside it with the same stem, the `.pgm` or `.png`
 /// image of `grid`'s labels (both atomically). Returns the image's path.
+///
+/// # Errors
+///
+/// [`GridError::Io`] if a file cannot be written (each is atomic, so a failed
+/// file is untouched).
 pub fn save_ros_map(
     grid: &CategoricalGrid,
     yaml_path: &Path,

@@ -115,6 +115,10 @@ impl Sidecar {
     }
 
     /// The geometry it describes.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::BadGeometry`] if the recorded origin or resolution is not valid.
     pub fn geometry(&self) -> Result<GridGeometry, GridError> {
         GridGeometry::new(
             self.origin[0],
@@ -125,8 +129,13 @@ impl Sidecar {
         )
     }
 
-    /// Reads and checks a sidecar: unknown fields, another format, frame,
-    /// units, atom or set order, or a bad geometry are errors naming `path`.
+    /// Reads and checks a sidecar.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::Io`] if the file cannot be read; [`GridError::BadFile`] naming
+    /// `path` for unknown fields, another format, frame, units, atom or set order, or
+    /// a bad geometry.
     pub fn read(path: &Path) -> Result<Sidecar, GridError> {
         let text = std::fs::read_to_string(path).map_err(|e| GridError::io(path, e))?;
         let s: Sidecar = serde_json::from_str(&text)
@@ -150,6 +159,10 @@ impl Sidecar {
     }
 
     /// Writes the sidecar atomically (pretty JSON).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::Io`] if the file cannot be written; `path` is then untouched.
     pub fn write(&self, path: &Path) -> Result<(), GridError> {
         let text = serde_json::to_string_pretty(self)
             .map_err(|e| GridError::io(path, std::io::Error::other(e)))?;

@@ -232,6 +232,11 @@ pub fn contact_sheet(
 
 /// Writes a picture as PNG, atomically (temporary file in the same directory,
 /// then rename).
+///
+/// # Errors
+///
+/// [`GridError::Io`] if the file cannot be written or encoded; `path` is then
+/// untouched.
 pub fn save_png(img: &RgbImage, path: impl AsRef<Path>) -> Result<(), GridError> {
     let path = path.as_ref();
     crate::io::atomic::write_atomic(path, |w| {

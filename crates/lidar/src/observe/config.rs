@@ -255,6 +255,10 @@ impl SensorConfig {
     }
 
     /// Checks every field; a typed error names the first bad one.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::BadConfig`] naming the first bad field.
     pub fn validate(&self) -> Result<(), ObserveError> {
         let bad = |s: String| Err(ObserveError::BadConfig(s));
         if !(self.max_range.is_finite() && self.max_range > 0.0) {

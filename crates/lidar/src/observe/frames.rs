@@ -109,9 +109,12 @@ pub struct Framing {
     pub unassigned: Vec<Unassigned>,
 }
 
-/// Groups scans into frames on `clock` (rules in the module doc). Errors only
-/// on a bad clock (period not finite and > 0, tolerance not finite and ≥ 0,
-/// non-finite start).
+/// Groups scans into frames on `clock` (rules in the module doc).
+///
+/// # Errors
+///
+/// [`ObserveError::BadConfig`] on a bad clock only: a period not finite and > 0,
+/// a tolerance not finite and ≥ 0, a non-finite start.
 pub fn group_frames(stamps: &[ScanStamp], clock: &FrameClock) -> Result<Framing, ObserveError> {
     if !(clock.period.is_finite() && clock.period > 0.0) {
         return Err(ObserveError::BadConfig(format!(

@@ -26,8 +26,13 @@ const ROWS_PER_TASK: usize = 32;
 
 /// Fuses observations conjunctively (unnormalised: conflict stays on ∅).
 ///
-/// Errors: no observation, or observations on different lattices
-/// ([`ObserveError::LatticeMismatch`]).
+/// # Errors
+///
+/// [`ObserveError::BadConfig`] if there is no observation (or their union is over
+/// [`MAX_FUSED_CELLS`]), [`ObserveError::LatticeMismatch`] if they are not on one
+/// lattice.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::FocalSet;
@@ -49,6 +54,14 @@ pub fn fuse(time: f64, observations: &[Observation]) -> Result<FusedObservation,
 
 /// Fuses observations with `rule`, folding them in the given order onto a
 /// vacuous grid (for a non-commutative rule, order matters).
+///
+/// # Errors
+///
+/// As [`fuse`], and [`ObserveError::Mass`] if `rule` fails on a cell.
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "the fused cells are allocated for the union's geometry"
+)]
 pub fn fuse_with<R: Rule>(
     time: f64,
     observations: &[Observation],
@@ -215,8 +228,12 @@ fn for_overlap_rows<E>(
 /// and fuses them conjunctively. Returns the per-source observations (input
 /// order) and the fused observation at `time`.
 ///
-/// Errors: the first projection error in input order, or a fusion error
-/// (different lattices, no scan).
+/// # Errors
+///
+/// The first projection error in input order ([`Projector::project`]), or a
+/// fusion error ([`fuse`]: different lattices, no scan).
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::FocalSet;

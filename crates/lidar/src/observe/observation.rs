@@ -75,6 +75,10 @@ impl ObservationGrid {
     }
 
     /// A dense copy (categorical cells become categorical masses).
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "a dense copy has the categorical grid's geometry and length"
+    )]
     pub fn to_dense(&self) -> MassGrid {
         match self {
             ObservationGrid::Dense(g) => g.clone(),

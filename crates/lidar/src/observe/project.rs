@@ -212,7 +212,12 @@ const MODE_POLAR: u8 = 1;
 const MODE_PER_POINT: u8 = 2;
 
 impl Projector {
-    /// A projector; errors if the configuration is invalid.
+    /// A projector of one source's scans onto `lattice`.
+    ///
+    /// # Errors
+    ///
+    /// [`ObserveError::BadConfig`] if the configuration is invalid
+    /// ([`SensorConfig::validate`]).
     pub fn new(config: SensorConfig, lattice: ObservationLattice) -> Result<Self, ObserveError> {
         config.validate()?;
         let bins = if config.azimuth_bins > 0 {
@@ -246,8 +251,12 @@ impl Projector {
 
     /// One scan → one observation grid, cropped to the cells it touched.
     ///
-    /// Errors: a non-finite pose or timestamp, a segmentation whose lengths
-    /// differ from the point count. A scan with zero points is not an error:
+    /// # Errors
+    ///
+    /// [`ObserveError::NonFiniteTime`], [`ObserveError::NonFinitePose`] on a
+    /// non-finite timestamp or pose, [`ObserveError::LengthMismatch`] if the
+    /// segmentation's lengths differ from the point count, [`ObserveError::BadConfig`]
+    /// if the window is too large. A scan with zero points is not an error:
     /// it gives only the ego footprint (if configured), or else an empty 0×0
     /// grid at the sensor's cell ([`Observation::is_empty`]).
     pub fn project(&self, scan: &ScanInput<'_>) -> Result<Observation, ObserveError> {

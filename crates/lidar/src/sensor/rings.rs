@@ -78,8 +78,11 @@ pub fn rings_from_elevation(cloud: &PointCloud, table: &[f32]) -> Vec<u16> {
 /// around the seam does not split a ring).
 ///
 /// `first_is_top`: the file's first ring is the highest beam (KITTI: yes). The
-/// result follows the crate's convention, ring 0 = lowest beam. Errors if the
-/// number of rings found differs from `beams`.
+/// result follows the crate's convention, ring 0 = lowest beam.
+///
+/// # Errors
+///
+/// [`RingError`](crate::sensor::RingError) if the number of rings found differs from `beams`.
 pub fn rings_from_scan_order(
     cloud: &PointCloud,
     beams: usize,
@@ -132,7 +135,12 @@ pub fn rings_from_scan_order(
 /// `column_major`: points are stored column after column (RELLIS-3D's Ouster
 /// scans: index = column × beams + beam); otherwise row after row (index =
 /// beam × columns + column). `first_is_top`: beam 0 of the file is the highest.
-/// Errors if `len` is not a multiple of `beams`.
+///
+/// # Errors
+///
+/// [`RingError`](crate::sensor::RingError) if `len` is not a multiple of `beams`.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_lidar::sensor::rings_from_organised;
