@@ -5,7 +5,11 @@ use crate::{FocalSet, Mass, MassError};
 /// Dempster conditioning: m(A | B) = Σ_{C ∩ B = A} m(C) / Pl(B) for A ≠ ∅,
 /// m(∅ | B) = 0. The same as Dempster's rule with the categorical mass on B.
 ///
+/// # Errors
+///
 /// [`MassError::ZeroPlausibility`] if Pl(B) = 0 (nothing is compatible with B).
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_dst_core::{condition, FocalSet, Mass};
@@ -19,7 +23,7 @@ pub fn condition(m: &Mass, b: FocalSet) -> Result<Mass, MassError> {
     // The mass left off ∅ is Pl(B); normalising by it fails only when it is 0.
     condition_unnormalised(m, b)
         .normalised()
-        .map_err(|_| MassError::ZeroPlausibility(b.to_string()))
+        .map_err(|_| MassError::ZeroPlausibility(b))
 }
 
 /// Unnormalised conditioning: m(A ‖ B) = Σ_{C ∩ B = A} m(C), the mass

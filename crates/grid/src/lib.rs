@@ -35,12 +35,14 @@
 //! let fused = combine::combine(&a, &b, &Conjunctive).unwrap();
 //! assert!(fused.cells().iter().all(|&s| s == FocalSet::D));
 //! ```
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
 /// The DST core this crate is built on (`cogrid-dst-core`): masses, rules, decisions.
 pub extern crate cogrid_dst_core as dst;
 
+mod cell_rect;
 pub mod combine;
 pub mod convert;
 pub mod decision;
@@ -54,7 +56,8 @@ mod raster;
 pub mod render;
 mod window;
 
-pub use error::GridError;
+pub use cell_rect::CellRect;
+pub use error::{GeometryFault, GridError};
 pub use geometry::{Extent, GridGeometry};
 pub use lattice::{Lattice, Overlap, LATTICE_TOLERANCE, RESOLUTION_TOLERANCE};
 pub use raster::{CategoricalGrid, MapGrid, MassGrid, Raster};
