@@ -24,7 +24,10 @@ use crate::outputs::Outputs;
 use crate::report::{FilterScores, PassTimes, Report};
 use crate::{FrameSource, ObjectTracker, PipelineConfig, PipelineError, TrackedObject, Truth};
 use cogrid_eval::Visibility;
-use cogrid_track::{static_objects, FrameInput, OrientedBox, StaticBox, Tracker, Tracks};
+use cogrid_track::{
+    demote_traffic, occupied_by_traffic, static_objects, FrameInput, OrientedBox, StaticBox,
+    Tracker, Tracks,
+};
 
 /// The whole method, configured once, run on any [`FrameSource`].
 ///
@@ -144,7 +147,7 @@ impl Pipeline {
         let final_s = t.elapsed().as_secs_f64();
 
         // The object level: smoothed tracks, scored, written and drawn.
-        let tracks = match object_level {
+        let tracks = match &object_level {
             Some(ol) => {
                 let scored: Vec<usize> = (0..n).filter(|&k| observed.fused[k].is_some()).collect();
                 outputs.tracks(&ol.tracks, frames)?;
@@ -196,6 +199,21 @@ impl Pipeline {
                     }
                 })
                 .collect()
+        };
+        // Static objects on which a travelling track stood were traffic: not
+        // reported, and their S cells become {P, S} in the map written and scored.
+        let mut map = map.clone();
+        let static_boxes = match &object_level {
+            Some(ol) if cfg.track.traffic_min_frames > 0 => {
+                let traffic =
+                    occupied_by_traffic(&static_boxes, &ol.tracks, cfg.track.traffic_min_frames);
+                let (was_traffic, kept): (Vec<_>, Vec<_>) =
+                    static_boxes.into_iter().zip(traffic).partition(|(_, t)| *t);
+                let was_traffic: Vec<StaticBox> = was_traffic.into_iter().map(|(b, _)| b).collect();
+                demote_traffic(&mut map, &was_traffic);
+                kept.into_iter().map(|(b, _)| b).collect()
+            }
+            _ => static_boxes,
         };
         // Scored at the boxes' centres when the object level fitted them
         // (a parked car seen from one side has its cells' mean off centre).

@@ -48,6 +48,7 @@ mod output;
 mod segments;
 mod smooth;
 mod tracker;
+mod traffic;
 
 pub use boxfit::OrientedBox;
 pub use config::{MotionKind, SizePriors, TrackConfig};
@@ -59,6 +60,7 @@ pub use input::{
 pub use output::{ObjectClass, TrackRow, Tracks};
 pub use segments::{split_oversized, static_objects, StaticBox};
 pub use tracker::Tracker;
+pub use traffic::{demote_traffic, occupied_by_traffic, MIN_COVER, TRAFFIC_MIN_TRAVEL};
 
 /// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
 #[cfg(doctest)]
