@@ -167,11 +167,22 @@ impl Default for OutputConfig {
 
 impl PipelineConfig {
     /// Parses TOML; unknown keys are errors.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Config`] with the parser's message on bad TOML, an
+    /// unknown key or a mistyped value.
     pub fn from_toml_str(text: &str) -> Result<Self, PipelineError> {
         toml::from_str(text).map_err(|e| PipelineError::Config(e.to_string()))
     }
 
-    /// Reads a TOML file; errors name the file.
+    /// Reads a TOML file.
+    ///
+    /// # Errors
+    ///
+    /// Errors name the file: [`PipelineError::Io`] if it cannot be read;
+    /// [`PipelineError::ConfigFile`] on bad TOML, an unknown key or a mistyped
+    /// value.
     pub fn from_file(path: &Path) -> Result<Self, PipelineError> {
         let text = std::fs::read_to_string(path).map_err(|e| PipelineError::Io {
             path: path.to_path_buf(),
@@ -188,12 +199,18 @@ impl PipelineConfig {
     /// that an `f32` holds exactly is printed by its shortest `f32` decimal,
     /// which reads back to the same `f32`.
     ///
+    /// # Examples
+    ///
     /// ```
     /// let text = cogrid::PipelineConfig::default().to_toml_string();
     /// assert!(text.contains("max_step = 0.2\n"), "{text}");
     /// let back: cogrid::PipelineConfig = toml::from_str(&text).unwrap();
     /// assert_eq!(back.to_toml_string(), text);
     /// ```
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the configuration is tables of strings, numbers and booleans, which TOML writes"
+    )]
     pub fn to_toml_string(&self) -> String {
         let mut v = toml::Value::try_from(self).expect("the configuration always serialises");
         as_written(&mut v);
@@ -218,6 +235,14 @@ impl PipelineConfig {
     }
 
     /// Checks values the crates do not check themselves.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Config`] if `resolution` or `eval.dbscan_eps` is not
+    /// finite and > 0, `eval.dbscan_min_points` is 0, or the ground or track
+    /// parameters are invalid; [`PipelineError::Observe`] if the vehicle or
+    /// roadside observation parameters are invalid; [`PipelineError::Bgmap`]
+    /// if the map or filter parameters are invalid.
     pub fn validate(&self) -> Result<(), PipelineError> {
         if !(self.resolution.is_finite() && self.resolution > 0.0) {
             return Err(PipelineError::Config(format!(

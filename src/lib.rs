@@ -20,6 +20,7 @@
 //!     .run(&SimFrames::new(&sim), Some(&truth), "out".as_ref()).unwrap();
 //! println!("{}", report.table());
 //! ```
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

@@ -62,6 +62,10 @@ pub struct MaskWriter {
 
 impl MaskWriter {
     /// Masks on `window` (on the lattice of `resolution`).
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Grid`] if `window`'s resolution is not finite and > 0.
     pub fn new(window: GridGeometry) -> Result<Self, PipelineError> {
         Ok(MaskWriter {
             lattice: Lattice::new(window.resolution)?,
@@ -73,6 +77,15 @@ impl MaskWriter {
     }
 
     /// Adds frame `k`: `observation` its fused observation (decided), `final_grid` its decided final grid.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Grid`] ([`GridError::LatticeMismatch`](cogrid_grid::GridError::LatticeMismatch))
+    /// if the window, `observation` or `final_grid` is not on the lattice.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "zlib compression into a Vec cannot fail"
+    )]
     pub fn add(
         &mut self,
         k: usize,
@@ -116,6 +129,15 @@ impl MaskWriter {
     }
 
     /// Writes `frame_masks.bin` and `frame_masks.json` into `dir`.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Grid`] ([`GridError::Io`](cogrid_grid::GridError::Io))
+    /// if a file cannot be written.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the sidecar holds only numbers and strings, which JSON writes"
+    )]
     pub fn finish(self, dir: &Path) -> Result<(), PipelineError> {
         let side = MaskSidecar {
             origin: [self.window.origin_x, self.window.origin_y],
@@ -173,7 +195,14 @@ impl FrameMask<'_> {
 }
 
 impl FrameMasks {
-    /// Reads `frame_masks.json` and `frame_masks.bin` from `dir`; errors name the file.
+    /// Reads `frame_masks.json` and `frame_masks.bin` from `dir`.
+    ///
+    /// # Errors
+    ///
+    /// Errors name the file: [`PipelineError::Io`] if a file cannot be read;
+    /// [`PipelineError::ConfigFile`] if the sidecar is not valid JSON of the
+    /// expected fields or a record of the `.bin` is cut short;
+    /// [`PipelineError::Grid`] if the sidecar's geometry is invalid.
     pub fn read(dir: &Path) -> Result<Self, PipelineError> {
         let sp = dir.join("frame_masks.json");
         let bp = dir.join("frame_masks.bin");
@@ -215,7 +244,13 @@ impl FrameMasks {
         })
     }
 
-    /// The mask of frame `k` (`None` for a frame not stored); errors name the file and frame.
+    /// The mask of frame `k` (`None` for a frame not stored).
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::ConfigFile`], naming the file and frame, if the record
+    /// does not decompress or holds another number of cells than the sidecar's
+    /// geometry.
     pub fn frame(&self, k: usize) -> Result<Option<FrameMask<'_>>, PipelineError> {
         let Some(z) = self.frames.get(&k) else {
             return Ok(None);

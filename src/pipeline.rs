@@ -41,7 +41,12 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
-    /// A pipeline; errors on an invalid configuration.
+    /// A pipeline.
+    ///
+    /// # Errors
+    ///
+    /// As [`PipelineConfig::validate`](crate::PipelineConfig::validate), on an
+    /// invalid configuration.
     pub fn new(config: PipelineConfig) -> Result<Self, PipelineError> {
         config.validate()?;
         Ok(Pipeline {
@@ -79,6 +84,17 @@ impl Pipeline {
 
     /// Runs every pass; writes pictures, grids and `metrics.json` into `out`
     /// (created if missing) and returns the report. `truth` enables scoring.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Empty`] if `frames` has no frame; the error of
+    /// [`FrameSource::load_frame`](crate::FrameSource::load_frame) or
+    /// [`PipelineError::BadFrame`] if a frame cannot be loaded or observed;
+    /// [`PipelineError::Bgmap`], [`PipelineError::Grid`],
+    /// [`PipelineError::Eval`] or [`PipelineError::Track`] if a map, grid,
+    /// scoring or tracking step fails (a grid or the truth off the lattice, a
+    /// bad ROI); [`PipelineError::Io`] or [`PipelineError::Grid`] if `out` or
+    /// an output file cannot be written.
     pub fn run(
         &self,
         frames: &dyn FrameSource,

@@ -32,7 +32,12 @@ pub trait FrameSource: Sync {
     fn frame_count(&self) -> usize;
     /// Time of frame `k` (s).
     fn frame_time(&self, k: usize) -> f64;
-    /// The scans of frame `k`. An error names the source that failed.
+    /// The scans of frame `k`.
+    ///
+    /// # Errors
+    ///
+    /// The implementation's [`PipelineError`], naming the source that failed
+    /// (a scan that cannot be read, a frame index out of range, ...).
     fn load_frame(&self, k: usize) -> Result<Vec<FrameScan>, PipelineError>;
     /// Scans the grouping left out of every frame (reported, never silently dropped).
     fn unassigned_scans(&self) -> usize {
@@ -56,6 +61,13 @@ pub struct RecordingFrames {
 
 impl RecordingFrames {
     /// Opens `dir` and groups its scans into frames on `clock`.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Lidar`] if the recording cannot be opened
+    /// ([`Recording::open`]); [`PipelineError::Empty`] if it holds no scan;
+    /// [`PipelineError::Observe`] if `clock` is invalid (a period that is not
+    /// finite and > 0, ...).
     pub fn open(
         dir: impl AsRef<std::path::Path>,
         clock: &FrameClock,
@@ -233,7 +245,12 @@ pub struct MemoryFrames {
 }
 
 impl MemoryFrames {
-    /// Loads every frame of `source`; the first frame that fails to load is the error.
+    /// Loads every frame of `source`.
+    ///
+    /// # Errors
+    ///
+    /// The error of the first frame that fails to load
+    /// ([`FrameSource::load_frame`]).
     pub fn load(source: &dyn FrameSource) -> Result<Self, PipelineError> {
         use rayon::prelude::*;
         let frames = (0..source.frame_count())

@@ -61,6 +61,14 @@ impl ObjectTracker {
     /// Associates frame `frame`'s objects with the tracks of the previous
     /// step (tracks not seen in the previous step end) and returns them with
     /// their ids, in the order given. A skipped frame number ends every track.
+    ///
+    /// # Errors
+    ///
+    /// As [`cogrid_eval::assign`]:
+    /// [`EvalError::NonFinite`](cogrid_eval::EvalError::NonFinite) on a
+    /// non-finite object centre,
+    /// [`EvalError::InvalidParameter`](cogrid_eval::EvalError::InvalidParameter)
+    /// on a bad gate.
     pub fn step(
         &mut self,
         frame: usize,

@@ -90,6 +90,15 @@ fn sim_box(frame: usize, time: f64, b: &cogrid_sim::TruthBox) -> TruthBox {
 
 impl<'a> Truth<'a> {
     /// The truth of a simulated run, straight from the simulator.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Eval`] if the simulator's boxes cannot be interpolated
+    /// to its frames or its ROI is not a valid polygon.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "the simulator's truth raster has width × height codes"
+    )]
     pub fn from_sim(
         sim: &'a cogrid_sim::Simulator,
         which: TruthBoxes,
@@ -135,6 +144,13 @@ impl<'a> Truth<'a> {
 
     /// The truth folder of a recording (`truth/keyframes.csv` or `boxes.csv`,
     /// `roi.json`, `static_objects.csv`; each optional), interpolated to `frames`.
+    ///
+    /// # Errors
+    ///
+    /// [`PipelineError::Eval`] if a boxes file or `roi.json` cannot be read or
+    /// is malformed, or the boxes cannot be interpolated to `frames`;
+    /// [`PipelineError::Sim`] if `static_objects.csv` cannot be read or is
+    /// malformed.
     pub fn from_dir(
         dir: &Path,
         frames: &[(u64, f64)],

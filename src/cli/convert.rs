@@ -86,6 +86,14 @@ fn parse_model(s: &str) -> Result<cogrid_lidar::SensorModel, crate::convert::Unk
 /// Runs `cogrid convert`; prints what was written and every warning. A bag
 /// gives one report per source, the other formats one.
 ///
+/// # Errors
+///
+/// [`CliError::Convert`] (naming the input) if the conversion fails (as
+/// [`crate::convert`]'s readers: unreadable or malformed input, an output
+/// that already holds scans, a recording that cannot be written).
+///
+/// # Examples
+///
 /// ```no_run
 /// use cogrid::cli::convert::{convert, ConvertArgs, InputFormat};
 /// let report = convert(&ConvertArgs {

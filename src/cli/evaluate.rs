@@ -106,6 +106,14 @@ fn group(boxes: Vec<LabelBox>) -> BTreeMap<u64, Vec<LabelBox>> {
 }
 
 /// Runs the evaluation.
+///
+/// # Errors
+///
+/// [`CliError::Input`] if the reference is neither a run's output nor a
+/// truth folder, or `--mostly` is not in [0, 1); [`CliError::File`] if the
+/// tracker file cannot be read; [`CliError::Eval`] or [`CliError::Track`] if
+/// a tracker, truth, tracks or ROI file is malformed or the gate is invalid;
+/// [`CliError::Pipeline`] if the reference's frame masks are malformed.
 pub fn evaluate(args: &EvaluateArgs) -> Result<Evaluation, CliError> {
     let reference = Reference::open(&args.reference)?;
     let (format, boxes) = read(&args.tracker, args.format)?;
@@ -218,6 +226,14 @@ impl Evaluation {
 }
 
 /// Runs `cogrid evaluate`: the table on standard output, the JSON where `--json` says.
+///
+/// # Errors
+///
+/// As [`evaluate`], and [`CliError::File`] if the JSON cannot be written.
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "the evaluation holds only numbers, strings and maps with string keys"
+)]
 pub fn evaluate_command(args: &EvaluateArgs) -> Result<(), CliError> {
     let e = evaluate(args)?;
     let json = serde_json::to_string_pretty(&e).expect("the evaluation serialises");

@@ -35,6 +35,11 @@ pub struct ExportArgs {
 }
 
 /// Writes `boxes` to `path` in `format`.
+///
+/// # Errors
+///
+/// [`CliError::File`] if the file cannot be written; [`CliError::Input`] if
+/// the boxes cannot be written in `format`.
 pub fn write_boxes(path: &Path, boxes: &[LabelBox], format: ExportFormat) -> Result<(), CliError> {
     cogrid_grid::io::atomic::write_atomic(path, |w| match format {
         ExportFormat::Kitti => kitti::write(w, boxes),
@@ -47,6 +52,11 @@ pub fn write_boxes(path: &Path, boxes: &[LabelBox], format: ExportFormat) -> Res
 }
 
 /// Runs `cogrid export`; returns the file written.
+///
+/// # Errors
+///
+/// As [`Reference::open`](super::reference::Reference::open) for `--dir`,
+/// then as [`write_boxes`].
 pub fn export(args: &ExportArgs) -> Result<PathBuf, CliError> {
     let r = Reference::open(&args.dir)?;
     let stem = match r.kind {

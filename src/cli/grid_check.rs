@@ -95,6 +95,12 @@ fn footprint(m: &FrameMask<'_>, res: f64, b: &LabelBox) -> (f64, f64, bool) {
 
 /// Checks the tracker's objects `hyps` against the reference's masks and objects,
 /// on the frames `first..=last`.
+///
+/// # Errors
+///
+/// [`CliError::Input`] if `mostly` is not a fraction in [0, 1);
+/// [`CliError::Pipeline`] if a frame's mask is malformed
+/// ([`FrameMasks::frame`](crate::FrameMasks::frame)).
 pub fn check(
     masks: &FrameMasks,
     reference: &BTreeMap<u64, Vec<LabelBox>>,

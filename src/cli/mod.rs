@@ -136,6 +136,12 @@ impl CliError {
 }
 
 /// Runs one parsed command.
+///
+/// # Errors
+///
+/// The command's [`CliError`]: a file that cannot be read or written
+/// ([`CliError::File`]), a malformed input, scenario or truth file, a failed
+/// conversion or pipeline run.
 pub fn main_with(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => run::run(&a).map(|_| ()),

@@ -116,6 +116,13 @@ fn run_frames(dir: &Path) -> Option<u64> {
 
 impl Reference {
     /// Opens a run's output folder (or its `tracks.csv`) or a truth folder (or a recording with `truth/`).
+    ///
+    /// # Errors
+    ///
+    /// [`CliError::Input`] if `dir` is neither; [`CliError::Track`] if
+    /// `tracks.csv` cannot be read or is malformed; [`CliError::Eval`] if a
+    /// truth file cannot be read, is malformed or cannot be interpolated;
+    /// [`CliError::Pipeline`] if the run's frame masks cannot be read.
     pub fn open(dir: &Path) -> Result<Reference, CliError> {
         let (kind, path) = locate(dir).ok_or_else(|| {
             CliError::Input(format!(

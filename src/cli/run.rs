@@ -29,6 +29,11 @@ pub struct RunArgs {
 }
 
 /// The configuration of `path`, or the defaults.
+///
+/// # Errors
+///
+/// [`CliError::Pipeline`] if the file cannot be read or parsed
+/// ([`PipelineConfig::from_file`]).
 pub fn load_config(path: Option<&Path>) -> Result<PipelineConfig, CliError> {
     Ok(match path {
         Some(p) => PipelineConfig::from_file(p)?,
@@ -37,6 +42,10 @@ pub fn load_config(path: Option<&Path>) -> Result<PipelineConfig, CliError> {
 }
 
 /// Runs `cogrid run`; prints the table and returns the report.
+///
+/// # Errors
+///
+/// As [`load_config`], then as [`run_recording`].
 pub fn run(args: &RunArgs) -> Result<Report, CliError> {
     let config = load_config(args.config.as_deref())?;
     let which = if args.exact_truth {
@@ -49,6 +58,12 @@ pub fn run(args: &RunArgs) -> Result<Report, CliError> {
 
 /// The pipeline on a recording folder, scored against its `truth/` folder if any;
 /// prints the table and where the outputs went.
+///
+/// # Errors
+///
+/// [`CliError::Input`] if `dir` is not a folder; [`CliError::Pipeline`] if
+/// the recording or its truth cannot be read, the configuration is invalid,
+/// or the run fails ([`crate::Pipeline::run`]).
 pub fn run_recording(
     dir: &Path,
     config: PipelineConfig,

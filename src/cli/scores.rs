@@ -107,6 +107,10 @@ fn div(n: usize, d: usize) -> Option<f64> {
 }
 
 /// Scores `frames` with `gate` (metres, inclusive).
+///
+/// # Errors
+///
+/// [`CliError::Eval`] on an invalid gate or a non-finite position.
 pub fn score(frames: &[TrackingFrame], gate: f64) -> Result<Scores, CliError> {
     let g = Gate::new(gate);
     g.validate()?;

@@ -27,7 +27,15 @@ pub struct SimulateArgs {
     pub out: PathBuf,
 }
 
-/// The scenario of `path` (errors name it), or the default; then `seed` and `duration` applied.
+/// The scenario of `path`, or the default; then `seed` and `duration` applied.
+///
+/// # Errors
+///
+/// Errors name the file: [`CliError::File`] if it cannot be read;
+/// [`CliError::Scenario`] if it does not parse or validate;
+/// [`CliError::Input`] if `duration` is not a positive number of seconds.
+///
+/// # Examples
 ///
 /// ```
 /// let e = cogrid::cli::simulate::load_scenario(Some("no/such.toml".as_ref()), None, None).unwrap_err();
@@ -63,6 +71,10 @@ pub fn load_scenario(
 }
 
 /// Writes `sim` as a recording (and its truth) into `dir`; prints what it wrote.
+///
+/// # Errors
+///
+/// [`CliError::Sim`] if the recording or its truth cannot be written.
 pub fn write(sim: &Simulator, dir: &Path) -> Result<WriteSummary, CliError> {
     let t = Instant::now();
     let s = cogrid_sim::write_recording(sim, dir)?;
@@ -79,6 +91,11 @@ pub fn write(sim: &Simulator, dir: &Path) -> Result<WriteSummary, CliError> {
 }
 
 /// Runs `cogrid simulate`.
+///
+/// # Errors
+///
+/// As [`load_scenario`]; [`CliError::Scenario`] (or [`CliError::Sim`] for
+/// the default scenario) if the simulator rejects it; then as [`write()`].
 pub fn simulate(args: &SimulateArgs) -> Result<WriteSummary, CliError> {
     let scenario = load_scenario(args.scenario.as_deref(), args.seed, args.duration)?;
     let sim = Simulator::new(&scenario).map_err(|source| match &args.scenario {

@@ -39,6 +39,11 @@ pub fn guess(text: &str) -> Format {
 }
 
 /// Reads `path` in `format` (guessed from its content when `None`).
+///
+/// # Errors
+///
+/// [`CliError::File`] if the file cannot be read; [`CliError::Eval`] or
+/// [`CliError::Track`] (naming the file and line) if it is malformed.
 pub fn read(path: &Path, format: Option<Format>) -> Result<(Format, Vec<LabelBox>), CliError> {
     let text = std::fs::read_to_string(path).map_err(|e| CliError::read(path, e))?;
     let format = format.unwrap_or_else(|| guess(&text));

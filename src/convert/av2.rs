@@ -17,6 +17,15 @@ const BODY_FROM_EGO: [f64; 3] = [-1.4, 0.0, 0.35];
 /// its timestamp when `options.deskew` (the default) and the sweep has
 /// `offset_ns`; pose sensor → city at the sweep time; time ns → s.
 ///
+/// # Errors
+///
+/// [`ConvertError::Read`] if the log cannot be opened or a sweep read
+/// ([`cogrid_lidar::formats::av2::open_av2_log`]);
+/// [`ConvertError::OutputExists`] if `<out>/<name>` already holds scans;
+/// [`ConvertError::Write`] if the recording cannot be written.
+///
+/// # Examples
+///
 /// ```no_run
 /// let r = cogrid::convert::av2("logs/adcf7d18".as_ref(), "rec".as_ref(), &Default::default())?;
 /// if let Some(d) = r.deskew { println!("points moved up to {:.3} m", d.max_m); }

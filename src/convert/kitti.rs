@@ -22,6 +22,15 @@ pub const KITTI_BODY: VehicleBody = VehicleBody {
 /// `labels/`) into `<out>/<name>`: LiDAR-frame poses (`Tr⁻¹ · T · Tr`), the
 /// scans and labels as they are, renumbered from 0.
 ///
+/// # Errors
+///
+/// [`ConvertError::Read`] if the sequence cannot be opened or a scan read
+/// ([`cogrid_lidar::formats::kitti_sequence::open_kitti_sequence`]);
+/// [`ConvertError::OutputExists`] if `<out>/<name>` already holds scans;
+/// [`ConvertError::Write`] if the recording cannot be written.
+///
+/// # Examples
+///
 /// ```no_run
 /// let r = cogrid::convert::kitti("sequences/00".as_ref(), "rec".as_ref(), &Default::default())?;
 /// println!("{} scans, {} warnings", r.scans, r.warnings.len());

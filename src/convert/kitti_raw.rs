@@ -15,6 +15,15 @@ use super::{limit, ConvertError, ConvertOptions, ConvertReport, Output};
 /// first OXTS record (see [`cogrid_lidar::formats::kitti_raw`]), times in
 /// seconds since the Unix epoch, scans as they are, renumbered from 0.
 ///
+/// # Errors
+///
+/// [`ConvertError::Read`] if the drive cannot be opened or a scan read
+/// ([`cogrid_lidar::formats::kitti_raw::open_kitti_raw`]);
+/// [`ConvertError::OutputExists`] if `<out>/<name>` already holds scans;
+/// [`ConvertError::Write`] if the recording cannot be written.
+///
+/// # Examples
+///
 /// ```no_run
 /// let r = cogrid::convert::kitti_raw(
 ///     "2011_09_26/2011_09_26_drive_0005_sync".as_ref(),

@@ -69,11 +69,26 @@ fn sensor_of(
 /// `options.source_name` names the source of a bag with one PointCloud2
 /// topic; `options.mcap.names` maps namespaces or topics to names.
 ///
+/// # Errors
+///
+/// [`ConvertError::Read`] if the bag cannot be opened or a scan read
+/// ([`cogrid_lidar::formats::mcap::open_mcap`]);
+/// [`ConvertError::Empty`] if `options.source_name` is given for a bag with
+/// several PointCloud2 topics, or no scan is converted;
+/// [`ConvertError::OutputExists`] if `<out>/<name>` already holds scans;
+/// [`ConvertError::Write`] if the recording cannot be written.
+///
+/// # Examples
+///
 /// ```no_run
 /// let reports = cogrid::convert::mcap("drive.mcap".as_ref(), "rec".as_ref(), &Default::default())?;
 /// for r in &reports { println!("{}: {} scans", r.source_dir.display(), r.scans); }
 /// # Ok::<(), cogrid::convert::ConvertError>(())
 /// ```
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "each scan's output is created just before it is written"
+)]
 pub fn mcap(
     input: &Path,
     out: &Path,

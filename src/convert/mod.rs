@@ -142,6 +142,11 @@ pub struct UnknownSensorModel {
 
 /// The sensor model called `name` ([`ConvertOptions::sensor`] from a name, as
 /// `cogrid convert --sensor NAME` does).
+///
+/// # Errors
+///
+/// [`UnknownSensorModel`] (with the names known) if `name` is none of
+/// [`SensorModel::ALL`]'s.
 pub fn sensor_model(name: &str) -> Result<SensorModel, UnknownSensorModel> {
     parse_sensor_model(name).ok_or_else(|| UnknownSensorModel {
         name: name.to_string(),

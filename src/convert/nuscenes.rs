@@ -31,6 +31,17 @@ pub const NUSCENES_BODY: VehicleBody = VehicleBody {
 /// sensor frame; the ring field is not written (the recording's scans hold
 /// x, y, z, intensity).
 ///
+/// # Errors
+///
+/// [`ConvertError::Read`] if the tables, `sample_info.json` or a sweep
+/// cannot be read or are malformed;
+/// [`ConvertError::Empty`] if there is no sweep of the channel, or the
+/// single-sweep folder does not hold exactly one `*.pcd.bin`;
+/// [`ConvertError::OutputExists`] if `<out>/<name>` already holds scans;
+/// [`ConvertError::Write`] if the recording cannot be written.
+///
+/// # Examples
+///
 /// ```no_run
 /// let options = cogrid::convert::ConvertOptions {
 ///     nuscenes_scene: Some("scene-0061".into()),

@@ -48,7 +48,11 @@ pub struct RunAccumulator {
 
 impl RunAccumulator {
     /// Counters for a map of geometry `geometry` (see [`crate::MapExtent`]),
-    /// all zero. Errors if `params` are invalid.
+    /// all zero.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] if `params` are invalid ([`MapParams::validate`]).
     pub fn new(geometry: GridGeometry, params: MapParams) -> Result<Self, BgmapError> {
         params.validate()?;
         Ok(RunAccumulator {
@@ -77,7 +81,12 @@ impl RunAccumulator {
     /// Returns the number of
     /// map cells it covered; cells of the window outside the map are left out
     /// (a map may be smaller than the observations, e.g. a region of
-    /// interest). Errors if the observation is not on the map's lattice.
+    /// interest).
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::LatticeMismatch`] if the observation is not on the map's
+    /// lattice (another resolution, or an origin off the map's cell lines).
     pub fn add<O: Observation + ?Sized>(&mut self, obs: &O) -> Result<usize, BgmapError> {
         let p = Placement::of(&self.geometry, obs.geometry())?;
         let t = self.observations.min(u64::from(u32::MAX)) as u32;
@@ -191,10 +200,16 @@ impl RunAccumulator {
     }
 
     /// The background map with other thresholds (`unknown_breaks_runs` of
-    /// `params` is ignored: runs are already counted). Errors on invalid
-    /// thresholds. Re-thresholding needs no second accumulation, except that
-    /// [`PassableRule::MotionEvidence`] needs departures counted with the same
-    /// `departure_free_frames` (an error otherwise).
+    /// `params` is ignored: runs are already counted). Re-thresholding needs
+    /// no second accumulation, except that [`PassableRule::MotionEvidence`]
+    /// needs departures counted with the same `departure_free_frames`.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] if `params` are invalid
+    /// ([`MapParams::validate`]), or if they ask for
+    /// [`PassableRule::MotionEvidence`] while this accumulator counted no
+    /// departures or counted them with another `departure_free_frames`.
     pub fn classify_with(&self, params: &MapParams) -> Result<MapGrid, BgmapError> {
         params.validate()?;
         if params.passable == PassableRule::MotionEvidence

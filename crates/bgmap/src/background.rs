@@ -9,6 +9,15 @@ use crate::{BgmapError, MapExtent, MapParams, Observation, RunAccumulator};
 /// Returns the accumulator: classify it with [`RunAccumulator::classify`] or
 /// other thresholds with [`RunAccumulator::classify_with`].
 ///
+/// # Errors
+///
+/// [`BgmapError::BadParams`] if `params` are invalid; the first error an
+/// item of `source()` yields, as is; [`BgmapError::LatticeMismatch`] if the
+/// observations are not all on one lattice; [`BgmapError::NoObservations`] if
+/// the first pass yields no observation with a cell.
+///
+/// # Examples
+///
 /// ```
 /// use cogrid_bgmap::{accumulate_sequence, MapParams};
 /// use cogrid_dst_core::{FocalSet, MapSet};

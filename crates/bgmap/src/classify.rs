@@ -93,6 +93,10 @@ pub(crate) fn classify_cells(
 }
 
 /// The background map as map masses (categorical: m(s_c) = 1).
+#[allow(
+    clippy::missing_panics_doc,
+    reason = "one mass is collected per cell of the map's geometry"
+)]
 pub fn map_masses(map: &MapGrid) -> Raster<MapMass> {
     let cells: Vec<MapMass> = map
         .cells()

@@ -52,7 +52,14 @@ impl MapExtent {
         MapExtent::default()
     }
 
-    /// Widens the map to hold `g`; errors if `g` is not on the lattice.
+    /// Widens the map to hold `g`.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::LatticeMismatch`] if `g` is not on the lattice of the
+    /// geometries added before (another resolution, or an origin off its cell
+    /// lines); [`BgmapError::Grid`] if `g` is the first and its resolution is
+    /// not finite and > 0.
     pub fn add(&mut self, g: &GridGeometry) -> Result<(), BgmapError> {
         let lattice = match self.lattice {
             Some(l) => l,
@@ -72,8 +79,11 @@ impl MapExtent {
     }
 
     /// The map geometry: the smallest lattice-aligned grid holding every
-    /// window added. Errors with [`BgmapError::NoObservations`] if no
-    /// non-empty window was added.
+    /// window added.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::NoObservations`] if no non-empty window was added.
     pub fn geometry(&self) -> Result<GridGeometry, BgmapError> {
         let (Some(lattice), Some((c0, r0, c1, r1))) = (self.lattice, self.bounds) else {
             return Err(BgmapError::NoObservations);
@@ -83,6 +93,13 @@ impl MapExtent {
 }
 
 /// Map size deduction over a whole collection of geometries; see [`MapExtent`].
+///
+/// # Errors
+///
+/// As [`MapExtent::add`] for each geometry, then [`BgmapError::NoObservations`]
+/// if none has a cell.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_bgmap::map_geometry;

@@ -77,6 +77,10 @@ impl MapFusion {
     }
 
     /// The final grid of a categorical observation (fast path).
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::LatticeMismatch`] if `obs` is not on the map's lattice.
     pub fn fuse_categorical(&self, obs: &CategoricalGrid) -> Result<CategoricalGrid, BgmapError> {
         let mut out = Raster::filled(*self.geometry(), FocalSet::EMPTY);
         self.fuse_categorical_into(obs, &mut out)?;
@@ -84,8 +88,13 @@ impl MapFusion {
     }
 
     /// [`MapFusion::fuse_categorical`] into a map-sized buffer `out`, which
-    /// is fully overwritten. Errors if `out` is not map-sized or `obs` is not
-    /// on the map's lattice.
+    /// is fully overwritten.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::GeometryMismatch`] if `out` does not have the map's
+    /// geometry; [`BgmapError::LatticeMismatch`] if `obs` is not on the map's
+    /// lattice.
     pub fn fuse_categorical_into(
         &self,
         obs: &CategoricalGrid,
@@ -114,6 +123,10 @@ impl MapFusion {
 
     /// The final grid of any observation, dense: the map-priority rule per
     /// cell on the map's categorical mass and the observation's mass.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::LatticeMismatch`] if `obs` is not on the map's lattice.
     pub fn fuse_mass<O: Observation + ?Sized>(&self, obs: &O) -> Result<MassGrid, BgmapError> {
         let mut out = Raster::filled(*self.geometry(), Mass::vacuous());
         self.fuse_mass_into(obs, &mut out)?;
@@ -122,6 +135,10 @@ impl MapFusion {
 
     /// [`MapFusion::fuse_mass`] into a map-sized buffer `out`, fully
     /// overwritten.
+    ///
+    /// # Errors
+    ///
+    /// As [`MapFusion::fuse_categorical_into`].
     pub fn fuse_mass_into<O: Observation + ?Sized>(
         &self,
         obs: &O,
@@ -182,7 +199,14 @@ impl MapFusion {
     /// i.e. m(D) > 0.5, the "mostly dynamic" test of the object extraction.
     /// Both buffers are map-sized and fully overwritten; the per-cell final
     /// mass is the same as `fuse_mass`'s, so the results are identical.
-    /// Errors if a buffer is not map-sized or `obs` is not on the lattice.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::GeometryMismatch`] if `decided` or `dynamic` does not
+    /// have the map's geometry; [`BgmapError::LatticeMismatch`] if `obs` is
+    /// not on the map's lattice.
+    ///
+    /// # Examples
     ///
     /// ```
     /// use cogrid_bgmap::MapFusion;

@@ -35,6 +35,7 @@
 //! let fin = MapFusion::new(&map).fuse_categorical(&car).unwrap();
 //! assert_eq!(fin.cells(), &[FocalSet::D, FocalSet::I]);
 //! ```
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

@@ -90,6 +90,13 @@ impl MapParams {
     /// Checks the thresholds: each must be in `1..=65535` (0 would classify
     /// never-observed cells; above [`CellRuns::MAX_RUN`] a saturated counter
     /// could never reach it).
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] naming the first of `t_f`, `t_o`,
+    /// `departure_free_frames` that is 0 or above [`CellRuns::MAX_RUN`], or
+    /// `min_departures` if 0 or above 32767 (the departure counter's maximum);
+    /// or if `swept_overlap_percent` > 100 or `swept_radius_cells` > 1000.
     pub fn validate(&self) -> Result<(), BgmapError> {
         for (name, t) in [
             ("t_f", self.t_f),
@@ -136,6 +143,11 @@ pub struct BgmapParams {
 
 impl BgmapParams {
     /// Checks both parts.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] as [`MapParams::validate`], then as
+    /// [`FilterParams::validate`].
     pub fn validate(&self) -> Result<(), BgmapError> {
         self.map.validate()?;
         self.filter.validate()

@@ -3,6 +3,7 @@
 //!
 //! Frames: a [`PointCloud`] is in its sensor frame; poses map sensor → ENU
 //! (metres, right-handed, yaw from +x).
+#![warn(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 

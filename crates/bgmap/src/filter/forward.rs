@@ -33,7 +33,12 @@ pub struct ForwardFilter {
 
 impl ForwardFilter {
     /// A filter over `geometry`, its state vacuous. `params.mode` is not
-    /// used here (this is always the forward filter). Errors on bad rates.
+    /// used here (this is always the forward filter).
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] if a rate of `params` is outside [0, 1]
+    /// ([`FilterParams::validate`]).
     pub fn new(geometry: GridGeometry, params: FilterParams) -> Result<Self, BgmapError> {
         let tables = StepTables::new(Ager::of(&params)?, params.combination);
         Ok(ForwardFilter {
@@ -45,7 +50,10 @@ impl ForwardFilter {
     }
 
     /// Filters the next frame's observation and returns the filtered grid.
-    /// Errors if `obs` is not on the filter's lattice.
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::LatticeMismatch`] if `obs` is not on the filter's lattice.
     pub fn step<O: Observation + ?Sized>(&mut self, obs: &O) -> Result<&MassGrid, BgmapError> {
         step_with(
             &self.tables,

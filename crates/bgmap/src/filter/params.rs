@@ -81,6 +81,11 @@ impl Default for FilterParams {
 
 impl FilterParams {
     /// Checks that both rates lie in [0, 1].
+    ///
+    /// # Errors
+    ///
+    /// [`BgmapError::BadParams`] naming the first of `discount` and
+    /// `dynamic_discount` outside [0, 1] (or NaN).
     pub fn validate(&self) -> Result<(), BgmapError> {
         for (name, a) in [
             ("discount", self.discount),

@@ -202,6 +202,15 @@ fn required(path: &Path, b: &[RecordBatch], name: &str) -> Result<Vec<f64>, Lida
 /// Optional columns may be absent; points with a non-finite coordinate are
 /// dropped (with their other fields) and counted.
 ///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be opened; [`LidarError::Malformed`]
+/// (naming the file) if it is not an Arrow IPC file, has a bad record batch,
+/// lacks a coordinate column, or has a column of an unsupported type or a
+/// `laser_number` out of `0..=65535`.
+///
+/// # Examples
+///
 /// ```no_run
 /// let (c, r) = cogrid_lidar::formats::av2::read_sweep("sensors/lidar/315973157959879000.feather")?;
 /// println!("{} points, {} dropped", c.len(), r.non_finite_dropped);
@@ -251,7 +260,14 @@ pub fn read_sweep(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), Li
 }
 
 /// Reads `city_SE3_egovehicle.feather`: `(timestamp_ns, ego → city)` per row.
-/// Errors name the file and row.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be opened; [`LidarError::Malformed`]
+/// (naming the file, and the row where it helps) if it is not an Arrow IPC
+/// file, lacks `timestamp_ns` or a pose column (`qw`…`qz`, `tx_m`…`tz_m`),
+/// has a null or non-numeric value in one, or a row's quaternion is not a
+/// rotation.
 pub fn read_city_poses(path: impl AsRef<Path>) -> Result<Vec<(i64, Isometry3<f64>)>, LidarError> {
     let path = path.as_ref();
     let b = read_batches(path)?;
@@ -280,6 +296,13 @@ fn rows_of_poses(path: &Path, b: &[RecordBatch]) -> Result<Vec<Isometry3<f64>>, 
 }
 
 /// Reads `egovehicle_SE3_sensor.feather`: `(sensor_name, sensor → ego)` per row.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be opened; [`LidarError::Malformed`]
+/// (naming the file, and the row where it helps) if it is not an Arrow IPC
+/// file, lacks `sensor_name` (or it is not text) or a pose column, or a
+/// row's quaternion is not a rotation.
 pub fn read_calibration(
     path: impl AsRef<Path>,
 ) -> Result<Vec<(String, Isometry3<f64>)>, LidarError> {
@@ -348,7 +371,17 @@ pub struct Av2Log {
     pub warnings: Vec<RecordingWarning>,
 }
 
-/// Opens an AV2 log folder. Errors name the file and row.
+/// Opens an AV2 log folder.
+///
+/// # Errors
+///
+/// Errors name the file and row: [`LidarError::Io`] if `sensors/lidar` or a
+/// pose or calibration file cannot be read; [`LidarError::Malformed`] if
+/// `sensors/lidar` holds no `<timestamp_ns>.feather` sweep, a file is
+/// malformed (as [`read_city_poses`], [`read_calibration`]), the poses do not
+/// make a track, or the calibration has no row for `options.sensor`.
+///
+/// # Examples
 ///
 /// ```no_run
 /// use cogrid_lidar::formats::av2::{open_av2_log, Av2Options};
@@ -492,6 +525,11 @@ impl Av2Log {
     /// motion-compensated to the sweep time when `compensate` and the sweep has
     /// `offset_ns` (then the stats say how far points moved). `cloud.time` keeps
     /// the offsets; the report counts the points dropped as non-finite.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`] if `k` is not below [`Av2Log::len`]; else as
+    /// [`read_sweep`].
     pub fn read_sweep(
         &self,
         k: usize,

@@ -18,8 +18,14 @@ pub struct KittiCalib {
     pub others: Vec<(String, Vec<f64>)>,
 }
 
-/// Reads a KITTI odometry `calib.txt`: lines `KEY: 12 numbers`. Errors, naming the
-/// file and line, on a malformed line or a missing `Tr`.
+/// Reads a KITTI odometry `calib.txt`: lines `KEY: 12 numbers`.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file and line, on a line without a `KEY:` prefix, with a number
+/// that does not parse or is not finite, or a `Tr` (`Tr_velo_to_cam`) line
+/// without exactly 12 numbers, and if there is no `Tr` line.
 pub fn read_calib(path: impl AsRef<Path>) -> Result<KittiCalib, LidarError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| LidarError::io(path, e))?;

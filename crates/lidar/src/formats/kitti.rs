@@ -65,8 +65,15 @@ fn check_bin_size(path: &Path, len: usize) -> Result<(), LidarError> {
     Ok(())
 }
 
-/// Reads a KITTI `.bin` scan. Errors if the size is not a multiple of 16 bytes.
-/// Non-finite points are dropped and counted in the report.
+/// Reads a KITTI `.bin` scan. Non-finite points are dropped and counted in
+/// the report.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`]
+/// if its size is not a multiple of 16 bytes.
+///
+/// # Examples
 ///
 /// ```no_run
 /// let (cloud, report) = cogrid_lidar::formats::kitti::read_bin("000000.bin")?;
@@ -81,6 +88,10 @@ pub fn read_bin(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), Lida
 }
 
 /// Writes a KITTI `.bin` scan (positions and intensity; missing intensity is 0).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_bin(path: impl AsRef<Path>, cloud: &PointCloud) -> Result<(), LidarError> {
     let path = path.as_ref();
     let mut out = Vec::with_capacity(cloud.len() * 16);
@@ -111,16 +122,25 @@ fn decode_labels(path: &Path, bytes: &[u8]) -> Result<(Vec<u16>, Vec<u16>), Lida
 }
 
 /// Reads a SemanticKITTI `.label` file: per point (class = low 16 bits, instance = high 16).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`]
+/// if its size is not a multiple of 4 bytes.
 pub fn read_labels(path: impl AsRef<Path>) -> Result<(Vec<u16>, Vec<u16>), LidarError> {
     let path = path.as_ref();
     decode_labels(path, &read_file(path)?)
 }
 
-/// Reads a `.label` file into `cloud.label` and `cloud.instance`. Errors, naming
-/// the file, if its count differs from the cloud's point count.
+/// Reads a `.label` file into `cloud.label` and `cloud.instance`.
 ///
 /// Use [`read_bin_labelled`] when the scan may hold non-finite points: a cloud read
 /// alone has them dropped, so its points no longer line up with the file's labels.
+///
+/// # Errors
+///
+/// As [`read_labels`], and [`LidarError::Malformed`], naming the file, if its
+/// label count differs from the cloud's point count.
 pub fn attach_labels(cloud: &mut PointCloud, path: impl AsRef<Path>) -> Result<(), LidarError> {
     let path = path.as_ref();
     let (class, inst) = read_labels(path)?;
@@ -140,8 +160,15 @@ pub fn attach_labels(cloud: &mut PointCloud, path: impl AsRef<Path>) -> Result<(
 }
 
 /// Reads a `.bin` scan and its `.label` file together, keeping them aligned: a
-/// non-finite point is dropped with its label. Errors, naming the label file, if
-/// the label count differs from the number of points in the `.bin`.
+/// non-finite point is dropped with its label.
+///
+/// # Errors
+///
+/// As [`read_bin`] for `bin` and [`read_labels`] for `label`, and
+/// [`LidarError::Malformed`], naming the label file, if the label count
+/// differs from the number of points in the `.bin`.
+///
+/// # Examples
 ///
 /// ```no_run
 /// use cogrid_lidar::formats::kitti::read_bin_labelled;
@@ -191,6 +218,11 @@ pub fn read_bin_labelled(
 }
 
 /// Writes a SemanticKITTI `.label` file from classes and instances of equal length.
+///
+/// # Errors
+///
+/// [`LidarError::Malformed`] if `class` and `instance` differ in length;
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_labels(
     path: impl AsRef<Path>,
     class: &[u16],

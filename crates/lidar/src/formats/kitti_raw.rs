@@ -47,6 +47,11 @@ pub struct Oxts {
 }
 
 /// Reads one `oxts/data/*.txt` (at least 6 numbers on its line).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`]
+/// if one of its first 6 values is not a finite number or it has fewer than 6.
 pub fn read_oxts(path: impl AsRef<Path>) -> Result<Oxts, LidarError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| LidarError::io(path, e))?;
@@ -104,7 +109,14 @@ pub fn oxts_pose(scale: f64, o: &Oxts) -> Isometry3<f64> {
 }
 
 /// Reads a KITTI raw `timestamps.txt` (`YYYY-MM-DD HH:MM:SS.fffffffff`, UTC)
-/// as seconds since the Unix epoch. Errors name the file and line.
+/// as seconds since the Unix epoch.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file and line, on a non-empty line that is not such a time.
+///
+/// # Examples
 ///
 /// ```no_run
 /// let t = cogrid_lidar::formats::kitti_raw::read_timestamps("velodyne_points/timestamps.txt")?;
@@ -160,6 +172,12 @@ fn parse_timestamp(s: &str) -> Option<f64> {
 }
 
 /// Reads `calib_imu_to_velo.txt`: `R:` (9 values, row-major) and `T:` (3).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file and line, if the `R:` or `T:` line is missing, holds a
+/// value that is not a finite number, or has not 9 (resp. 3) values.
 pub fn read_imu_to_velo(path: impl AsRef<Path>) -> Result<Isometry3<f64>, LidarError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| LidarError::io(path, e))?;
@@ -238,7 +256,18 @@ fn numbered(dir: &Path, ext: &str) -> Result<Vec<PathBuf>, LidarError> {
     Ok(v)
 }
 
-/// Opens a raw drive folder. Errors name the file and line.
+/// Opens a raw drive folder.
+///
+/// # Errors
+///
+/// Errors name the file and line: [`LidarError::Io`] if a folder or file
+/// cannot be read; [`LidarError::Malformed`] if `velodyne_points/data` or
+/// `oxts/data` holds no numbered file, an OXTS record, the calibration
+/// ([`read_imu_to_velo`]) or a `timestamps.txt` is malformed, there are fewer
+/// timestamps than scans or OXTS records (or, without timestamps, fewer OXTS
+/// records than scans), or the OXTS times do not make a pose track.
+///
+/// # Examples
 ///
 /// ```no_run
 /// use cogrid_lidar::formats::kitti_raw::{open_kitti_raw, KittiRawOptions};
@@ -366,6 +395,11 @@ impl KittiRaw {
     }
 
     /// Reads scan `k` in the Velodyne frame, and the number of points dropped.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`] if `k` is not below [`KittiRaw::len`]; else
+    /// as [`kitti::read_bin`].
     pub fn read_scan(&self, k: usize) -> Result<(PointCloud, usize), LidarError> {
         let Some(p) = self.scans.get(k) else {
             return Err(LidarError::malformed(

@@ -66,9 +66,17 @@ fn scan_number(path: &Path) -> Option<usize> {
         .flatten()
 }
 
-/// Opens a sequence folder. Errors name the file: no `velodyne/`, a scan whose
-/// number has no line in `poses.txt` or `times.txt`, a malformed file, a
-/// missing `calib.txt` for camera poses.
+/// Opens a sequence folder.
+///
+/// # Errors
+///
+/// Errors name the file: [`LidarError::Io`] if `velodyne/`, `poses.txt`,
+/// `times.txt` or (for camera poses) `calib.txt` cannot be read;
+/// [`LidarError::Malformed`] if `velodyne/` holds no `NNNNNN.bin` scan, a
+/// scan's number has no line in `poses.txt` or `times.txt`, or one of these
+/// files is malformed.
+///
+/// # Examples
 ///
 /// ```no_run
 /// use cogrid_lidar::formats::kitti_sequence::{open_kitti_sequence, KittiSequenceOptions};
@@ -186,6 +194,12 @@ impl KittiSequence {
 
     /// Reads scan `k` in the LiDAR frame, with its labels when present (kept
     /// aligned: a non-finite point is dropped with its label).
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`] if `k` is not below [`KittiSequence::len`];
+    /// else as [`kitti::read_bin`] or, with labels,
+    /// [`kitti::read_bin_labelled`].
     pub fn read_scan(&self, k: usize) -> Result<PointCloud, LidarError> {
         let Some(bin) = self.scans.get(k) else {
             return Err(LidarError::malformed(

@@ -7,9 +7,15 @@ use super::kitti::{decode_xyzi, ReadReport};
 use crate::{LidarError, PointCloud};
 
 /// Reads a nuScenes `.pcd.bin` sweep (20 bytes per point). The ring field fills
-/// `cloud.ring`. Errors, naming the file, if the size is not a multiple of 20 or
-/// a ring is not a whole number in `0..=65535`; non-finite points are dropped
-/// and counted.
+/// `cloud.ring`; non-finite points are dropped and counted.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file, if the size is not a multiple of 20 or a ring is not a
+/// whole number in `0..=65535`.
+///
+/// # Examples
 ///
 /// ```no_run
 /// let (c, _) = cogrid_lidar::formats::nuscenes::read_pcd_bin("sweep.pcd.bin")?;
@@ -48,6 +54,10 @@ pub fn read_pcd_bin(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), 
 }
 
 /// Writes a nuScenes `.pcd.bin` sweep; missing intensity or ring are written as 0.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_pcd_bin(path: impl AsRef<Path>, cloud: &PointCloud) -> Result<(), LidarError> {
     let path = path.as_ref();
     let mut out = Vec::with_capacity(cloud.len() * 20);

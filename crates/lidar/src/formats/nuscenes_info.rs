@@ -83,8 +83,16 @@ fn python_json_to_json(text: &str) -> String {
     out
 }
 
-/// Reads `sample_info.json`. Errors name the file and, for JSON syntax, the
-/// line and column; for a bad matrix, which one.
+/// Reads `sample_info.json`.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file, on bad JSON or missing fields (with the line and column),
+/// a non-finite `timestamp`, or an `ego2global` / `lidar2ego` that is not a
+/// rigid 4×4 transform (naming which).
+///
+/// # Examples
 ///
 /// ```no_run
 /// let info = cogrid_lidar::formats::nuscenes_info::read_sample_info("sample_info.json")?;

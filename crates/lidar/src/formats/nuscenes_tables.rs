@@ -139,8 +139,13 @@ pub struct LidarSweep {
     pub is_key_frame: bool,
 }
 
-/// Reads one table: a JSON array of objects. Syntax errors give the line and
-/// column; a row that does not fit gives its index and token.
+/// Reads one table: a JSON array of objects.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be opened; [`LidarError::Malformed`]
+/// if it is not a JSON array (with the line and column of a syntax error) or
+/// a row does not fit `T` (with its index and token).
 pub fn read_table<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, LidarError> {
     let file = std::fs::File::open(path).map_err(|e| LidarError::io(path, e))?;
     let rows: Vec<serde_json::Value> = serde_json::from_reader(std::io::BufReader::new(file))
@@ -161,6 +166,15 @@ impl NuScenesTables {
     /// Opens the tables: `dir` is either the version folder (holding
     /// `sample_data.json`; the dataroot is its parent) or a dataroot with exactly
     /// one `v1.0-*` folder. `sample.json` and `scene.json` are optional.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if `dir` or a required table (`sample_data.json`,
+    /// `ego_pose.json`, `calibrated_sensor.json`, `sensor.json`) cannot be
+    /// read; [`LidarError::Malformed`] if no folder or several folders hold
+    /// `sample_data.json`, or a table is malformed ([`read_table`]).
+    ///
+    /// # Examples
     ///
     /// ```no_run
     /// use cogrid_lidar::formats::nuscenes_tables::NuScenesTables;
@@ -221,7 +235,14 @@ impl NuScenesTables {
     /// them, or those of one scene (by name or token; needs `sample.json` and
     /// `scene.json`). Without a scene and with several in `scene.json`, an
     /// error asks for one (sweeps of different drives do not share a map).
-    /// Errors name the table and row of a broken reference.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`], naming the table (and row of a broken
+    /// reference), if no sensor has `channel`, `scene` is not in `scene.json`,
+    /// no scene is given while `scene.json` has several, a sweep refers to an
+    /// ego pose or calibrated sensor that is missing, or such a pose is not a
+    /// rigid transform.
     pub fn lidar_sweeps(
         &self,
         channel: &str,

@@ -6,14 +6,23 @@ use std::path::Path;
 use crate::{LidarError, PointCloud};
 
 /// Reads a `.ring.u8` sidecar: one byte per point, the beam index as stored.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read.
 pub fn read_ring_u8(path: impl AsRef<Path>) -> Result<Vec<u8>, LidarError> {
     let path = path.as_ref();
     std::fs::read(path).map_err(|e| LidarError::io(path, e))
 }
 
 /// Writes a `.ring.u8` sidecar from `cloud.ring` in the file convention
-/// (`first_is_top`: beam 0 = highest). Errors if a ring does not fit in a byte or
-/// the cloud has no rings.
+/// (`first_is_top`: beam 0 = highest).
+///
+/// # Errors
+///
+/// [`LidarError::Malformed`] if the cloud has points but no rings, or a ring
+/// is not below `beams` or `beams` > 256 (it would not fit in a byte);
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_ring_u8(
     path: impl AsRef<Path>,
     cloud: &PointCloud,
@@ -43,8 +52,15 @@ pub fn write_ring_u8(
 
 /// Reads a `.ring.u8` sidecar into `cloud.ring`, converting to the crate's
 /// convention (ring 0 = lowest beam) when the file's beam 0 is the top one
-/// (`first_is_top`, Ouster). Errors, naming the file, if the count differs from
-/// the cloud's or a beam index is not below `beams`.
+/// (`first_is_top`, Ouster).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file, if its count differs from the cloud's or a beam index is
+/// not below `beams`.
+///
+/// # Examples
 ///
 /// ```no_run
 /// use cogrid_lidar::formats::{kitti::read_bin, ouster::attach_ring_u8};

@@ -44,9 +44,16 @@ fn pcd_err(path: &Path, e: pcd_rs::Error) -> LidarError {
     }
 }
 
-/// Reads a PCD file into a cloud. Errors, naming the file, if it is not valid PCD
-/// or lacks `x`, `y` or `z`; points with a non-finite coordinate are dropped and
-/// counted (organised PCDs mark missing returns with NaN).
+/// Reads a PCD file into a cloud; points with a non-finite coordinate are
+/// dropped and counted (organised PCDs mark missing returns with NaN).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be opened or read;
+/// [`LidarError::Malformed`], naming the file, if it is not valid PCD, lacks
+/// `x`, `y` or `z`, or a point has an empty coordinate.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_lidar::formats::pcd::{read_pcd, write_pcd, PcdEncoding};
@@ -136,6 +143,11 @@ pub fn read_pcd(path: impl AsRef<Path>) -> Result<(PointCloud, ReadReport), Lida
 
 /// Writes a cloud as PCD 0.7: `x y z intensity` (f32), then `ring` (u16), `time`
 /// (f32, s) and `label` (u32, instance in the high 16 bits) where the cloud has them.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be created or written;
+/// [`LidarError::Malformed`] if the PCD writer rejects the schema or a record.
 pub fn write_pcd(
     path: impl AsRef<Path>,
     cloud: &PointCloud,

@@ -7,7 +7,13 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
 use crate::LidarError;
 
 /// Reads a KITTI `poses.txt`: one pose per line, 12 numbers, row-major 3×4 `[R | t]`.
-/// Errors name the file and the 1-based line.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file and the 1-based line, on a number that does not parse, a
+/// line without exactly 12 numbers, a non-finite number, or a 3×3 part that is
+/// not a rotation ([`check_rotation`]).
 pub fn read_poses(path: impl AsRef<Path>) -> Result<Vec<Isometry3<f64>>, LidarError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| LidarError::io(path, e))?;
@@ -39,8 +45,18 @@ pub fn read_poses(path: impl AsRef<Path>) -> Result<Vec<Isometry3<f64>>, LidarEr
 pub const ROTATION_TOLERANCE: f64 = 1e-2;
 
 /// Checks that the 3×3 part of 12 row-major numbers `[R | t]` is a rotation:
-/// RᵀR within [`ROTATION_TOLERANCE`] of the identity and det R > 0. `Err` says
-/// what is wrong, in words (a zero matrix, a reflection, a scaled matrix).
+/// RᵀR within [`ROTATION_TOLERANCE`] of the identity and det R > 0.
+///
+/// # Errors
+///
+/// A message saying what is wrong, in words (a zero matrix, a reflection, a
+/// scaled matrix), if R is not a rotation.
+///
+/// # Panics
+///
+/// If `v` has fewer than 11 numbers.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_lidar::formats::poses::check_rotation;
@@ -68,6 +84,10 @@ pub fn isometry_from_row_major(v: &[f64]) -> Isometry3<f64> {
 }
 
 /// Writes poses as KITTI `poses.txt` (12 numbers per line, full precision).
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_poses(path: impl AsRef<Path>, poses: &[Isometry3<f64>]) -> Result<(), LidarError> {
     let path = path.as_ref();
     let mut s = String::new();
@@ -84,9 +104,14 @@ pub fn write_poses(path: impl AsRef<Path>, poses: &[Isometry3<f64>]) -> Result<(
 }
 
 /// Builds an isometry from a unit quaternion `[w, x, y, z]` (nuScenes, AV2) and a
-/// translation. `Err` says what is wrong (the caller names the file and row): a
-/// non-finite number, or a quaternion whose norm is off 1 by more than 1e-3
-/// (a nearly unit one is normalised).
+/// translation; a nearly unit quaternion is normalised.
+///
+/// # Errors
+///
+/// A message saying what is wrong (the caller names the file and row): a
+/// non-finite number, or a quaternion whose norm is off 1 by more than 1e-3.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_lidar::formats::poses::isometry_from_quaternion;

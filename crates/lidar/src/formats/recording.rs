@@ -122,12 +122,21 @@ impl SourceInfo {
         parse_sensor_model(&self.sensor)
     }
 
-    /// Parses `source.toml` text (errors carry the parser's message; no file name).
+    /// Parses `source.toml` text.
+    ///
+    /// # Errors
+    ///
+    /// The parser's [`toml::de::Error`] (no file name) on bad TOML, an unknown
+    /// source kind, or a missing or mistyped field.
     pub fn from_toml_str(text: &str) -> Result<Self, toml::de::Error> {
         toml::from_str(text)
     }
 
     /// The `source.toml` text of this source.
+    #[allow(
+        clippy::missing_panics_doc,
+        reason = "strings, an enum, numbers and one optional table: TOML writes them all"
+    )]
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("a SourceInfo always serialises")
     }
@@ -208,7 +217,12 @@ impl Recording {
     /// Opens a recording folder: every sub-folder with a `source.toml` is a source.
     ///
     /// Checks, per source, that `poses.txt` and `times.txt` have one line per
-    /// scan and that scans `000000.bin ..` exist without gaps; errors name the file.
+    /// scan and that scans `000000.bin ..` exist without gaps.
+    ///
+    /// # Errors
+    ///
+    /// Errors name the file: [`LidarError::Io`] if `dir` cannot be listed; and
+    /// the first error of [`RecordingSource::open`] on a source folder.
     pub fn open(dir: impl AsRef<Path>) -> Result<Self, LidarError> {
         let dir = dir.as_ref().to_path_buf();
         let entries = std::fs::read_dir(&dir).map_err(|e| LidarError::io(&dir, e))?;
@@ -308,6 +322,15 @@ impl Recording {
 
 impl RecordingSource {
     /// Opens one source folder (see [`Recording::open`] for the checks).
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if `source.toml`, `poses.txt` or `times.txt` cannot
+    /// be read; [`LidarError::Malformed`], naming the file, if `source.toml` is
+    /// bad TOML, its name is not a valid folder name (empty, with a slash, or
+    /// `truth`), a vehicle source lacks a valid `[vehicle]` table, `poses.txt`
+    /// or `times.txt` is malformed, or poses, times and scans
+    /// `000000.bin ..` are not equally many.
     pub fn open(dir: impl AsRef<Path>) -> Result<Self, LidarError> {
         let dir = dir.as_ref().to_path_buf();
         let info_path = dir.join(SOURCE_FILE);
@@ -375,6 +398,12 @@ impl RecordingSource {
     /// Reads scan `k` (sensor frame) with its labels and instances when
     /// `labels/NNNNNN.label` exists. Non-finite points are an error here, since
     /// dropping them would misalign the labels.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`] if `k` is not below the scan count, the scan
+    /// is malformed or holds a non-finite point, or its `.label` file holds
+    /// another count of labels; [`LidarError::Io`] if a file cannot be read.
     pub fn read_scan(&self, k: usize) -> Result<PointCloud, LidarError> {
         let path = scan_path(&self.dir, k);
         if k >= self.scan_count() {
@@ -464,6 +493,10 @@ pub struct RecordingWriter {
 
 impl RecordingWriter {
     /// Creates the recording folder (and its parents) if needed.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if the folder cannot be created.
     pub fn create(dir: impl AsRef<Path>) -> Result<Self, LidarError> {
         let dir = dir.as_ref().to_path_buf();
         std::fs::create_dir_all(&dir).map_err(|e| LidarError::io(&dir, e))?;
@@ -476,6 +509,12 @@ impl RecordingWriter {
     }
 
     /// Creates `<dir>/<name>/` with its `source.toml`, `velodyne/` and `labels/`.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Malformed`] if `info`'s name is not a valid folder name
+    /// or a vehicle source lacks a valid body; [`LidarError::Io`] if a folder
+    /// or `source.toml` cannot be written.
     pub fn add_source(&mut self, info: SourceInfo) -> Result<SourceWriter, LidarError> {
         let dir = self.dir.join(&info.name);
         let info_path = dir.join(SOURCE_FILE);
@@ -504,6 +543,10 @@ pub struct SourceWriter {
 impl SourceWriter {
     /// Writes the next scan (its `.bin`, and its `.label` when the cloud has
     /// labels) and records its pose and time. Returns the scan's index.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if the `.bin` or `.label` file cannot be written.
     pub fn write_scan(
         &mut self,
         cloud: &PointCloud,
@@ -533,6 +576,10 @@ impl SourceWriter {
     }
 
     /// Writes `poses.txt` and `times.txt`.
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if either file cannot be written.
     pub fn finish(self) -> Result<(), LidarError> {
         poses::write_poses(self.dir.join("poses.txt"), &self.poses)?;
         times::write_times(self.dir.join("times.txt"), &self.times)

@@ -5,6 +5,11 @@ use std::path::Path;
 use crate::LidarError;
 
 /// Reads timestamps (s), one per non-empty line.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be read; [`LidarError::Malformed`],
+/// naming the file and line, on a line that is not a finite number.
 pub fn read_times(path: impl AsRef<Path>) -> Result<Vec<f64>, LidarError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| LidarError::io(path, e))?;
@@ -29,6 +34,10 @@ pub fn read_times(path: impl AsRef<Path>) -> Result<Vec<f64>, LidarError> {
 }
 
 /// Writes timestamps (s), one per line, full precision.
+///
+/// # Errors
+///
+/// [`LidarError::Io`] if the file cannot be written.
 pub fn write_times(path: impl AsRef<Path>, times: &[f64]) -> Result<(), LidarError> {
     let path = path.as_ref();
     let s: String = times.iter().map(|t| format!("{t:e}\n")).collect();

@@ -202,6 +202,14 @@ impl GroundParams {
     /// that is not. For configuration from files, where a silent fix would
     /// hide a typo.
     ///
+    /// # Errors
+    ///
+    /// A [`GroundParamsError`] naming the first field that
+    /// [`GroundParams::sanitized`] would change, its value and the value it
+    /// would use instead.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_lidar::ground::GroundParams;
     /// let bad = GroundParams { sectors: 0, ..GroundParams::default() };

@@ -134,6 +134,14 @@ impl GroundSegmenter {
     /// Strict mode: as [`segment`](Self::segment), but a scan with non-finite
     /// points or with nothing below the sensor is an error, not a flag.
     ///
+    /// # Errors
+    ///
+    /// [`GroundError::NonFinitePoints`] if some points have a non-finite
+    /// coordinate; [`GroundError::Implausible`] if the scan has no plausible
+    /// ground below the sensor (see [`GroundReport::implausible`]).
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use cogrid_lidar::ground::{GroundError, GroundParams, GroundSegmenter};
     /// use cogrid_lidar::PointCloud;

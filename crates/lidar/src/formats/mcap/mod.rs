@@ -406,8 +406,18 @@ struct ScanTopic {
 }
 
 /// Opens a bag: reads its topics, transforms and scan stamps (not the
-/// points), builds each source's poses and runs the checks. Errors name the
-/// file, topic, message index and byte.
+/// points), builds each source's poses and runs the checks.
+///
+/// # Errors
+///
+/// Errors name the file, topic, message index and byte: [`LidarError::Io`]
+/// if the file cannot be opened or read; [`LidarError::Malformed`] if it is
+/// not a valid MCAP file (bad record, chunk or compression), a message does
+/// not decode, a cloud topic changes its `frame_id`, there is no PointCloud2
+/// message (on the selected topics), or a cloud's frame has no transform
+/// chain to a world frame.
+///
+/// # Examples
 ///
 /// ```
 /// use cogrid_lidar::formats::mcap::{open_mcap, McapOptions};
@@ -724,6 +734,11 @@ impl McapBag {
     /// Streams the scans of every source in file order, one message in memory
     /// at a time; motion-compensated to their stamps when `compensate` and the
     /// points carry times (the deskew stats say how far points moved).
+    ///
+    /// # Errors
+    ///
+    /// [`LidarError::Io`] if the bag's file cannot be opened again; the
+    /// iterator's items carry the errors of reading each scan.
     pub fn scans(&self, compensate: bool) -> Result<McapScans<'_>, LidarError> {
         Ok(McapScans {
             bag: self,
