@@ -109,12 +109,13 @@ pub struct TrackConfig {
     /// and walls) or too sparse to cluster (DBSCAN noise); never a birth.
     /// Negative: off. Default 0.5.
     pub weak_min_speed: f64,
-    /// A static object of the background map on which a track that travelled
-    /// (≥ [`TRAFFIC_MIN_TRAVEL`](crate::TRAFFIC_MIN_TRAVEL) m) stood for this
-    /// many frames or more was traffic (a queue, cars passing one after
-    /// another): it is not reported, and its S cells become {P, S}
+    /// A static object of the background map whose centre the boxes of
+    /// travelling tracks (≥ [`TRAFFIC_MIN_TRAVEL`](crate::TRAFFIC_MIN_TRAVEL)
+    /// m from where they were first seen) covered on this many frames or more
+    /// was traffic (a queue, cars passing one after another): it is not
+    /// reported, and its S cells become {P, S}
     /// ([`occupied_by_traffic`](crate::occupied_by_traffic)). 0: off (the
-    /// paper's map as it is). Default 5 (0.5 s at 10 Hz).
+    /// paper's map as it is). Default 5, the map's default `t_o`.
     pub traffic_min_frames: usize,
     /// Size priors by class.
     pub priors: SizePriors,

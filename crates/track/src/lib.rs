@@ -60,7 +60,7 @@ pub use input::{
 pub use output::{ObjectClass, TrackRow, Tracks};
 pub use segments::{split_oversized, static_objects, StaticBox};
 pub use tracker::Tracker;
-pub use traffic::{demote_traffic, occupied_by_traffic, MIN_COVER, TRAFFIC_MIN_TRAVEL};
+pub use traffic::{demote_traffic, occupied_by_traffic, TRAFFIC_MIN_TRAVEL};
 
 /// The README's examples, compiled (and, unless `no_run`, run) as doc tests.
 #[cfg(doctest)]

@@ -21,26 +21,16 @@ use crate::{StaticBox, Tracks};
 /// first seen: as far as weak continuation asks of a track.
 pub const TRAFFIC_MIN_TRAVEL: f64 = 3.0;
 
-/// At least this share of a static object's box must lie under a track's
-/// box for the track to stand on it: a cyclist brushing the edge of a parked
-/// car's cells does not.
-pub const MIN_COVER: f64 = 0.5;
-
-/// The share of `a`'s area that `b` covers.
-fn covered(a: &crate::OrientedBox, b: &crate::OrientedBox) -> f64 {
-    let (aa, ab) = (a.area(), b.area());
-    let iou = a.iou(b);
-    if aa <= 0.0 || iou <= 0.0 {
-        return 0.0;
-    }
-    // iou = I / (A + B − I)  ⇒  I = iou (A + B) / (1 + iou).
-    iou * (aa + ab) / (1.0 + iou) / aa
-}
-
-/// For each static object, whether a track that travelled at least
-/// [`TRAFFIC_MIN_TRAVEL`] stood on it for `min_frames` frames or more: its
-/// box covering at least [`MIN_COVER`] of the object's box.
-/// `min_frames = 0` marks nothing.
+/// For each static object, whether tracks that travelled at least
+/// [`TRAFFIC_MIN_TRAVEL`] stood on it on `min_frames` frames or more, counted
+/// over all such tracks: a frame counts when a track's box covers the
+/// object's centre. `min_frames = 0` marks nothing.
+///
+/// Counting over all tracks matters for a lane a fixed sensor sees only over
+/// parked cars: each passing car keeps it occupied for a frame or two, and the
+/// map's runs add those passes up (unknown frames do not break them). Covering
+/// the centre, not touching the box, keeps a cyclist riding along a parked
+/// car's edge from making the car traffic.
 ///
 /// # Examples
 ///
@@ -79,20 +69,21 @@ pub fn occupied_by_traffic(statics: &[StaticBox], tracks: &Tracks, min_frames: u
         let t = travel.entry(r.id).or_insert(0.0);
         *t = t.max(d);
     }
-    let mut frames_on: HashMap<(usize, u64), usize> = HashMap::new();
+    // Frames on which some travelling track covered each object's centre.
+    let mut frames_on: Vec<std::collections::BTreeSet<usize>> =
+        vec![Default::default(); statics.len()];
     for r in &tracks.rows {
-        if travel[&r.id] < TRAFFIC_MIN_TRAVEL {
+        if travel.get(&r.id).copied().unwrap_or(0.0) < TRAFFIC_MIN_TRAVEL {
             continue;
         }
         for (i, s) in statics.iter().enumerate() {
-            if covered(&s.obox, &r.obox) >= MIN_COVER {
-                let n = frames_on.entry((i, r.id)).or_insert(0);
-                *n += 1;
-                if *n >= min_frames {
-                    out[i] = true;
-                }
+            if r.obox.contains(s.obox.x, s.obox.y) {
+                frames_on[i].insert(r.frame);
             }
         }
+    }
+    for (o, f) in out.iter_mut().zip(&frames_on) {
+        *o = f.len() >= min_frames;
     }
     out
 }

@@ -1,5 +1,7 @@
 //! Static objects that were traffic (`occupied_by_traffic`): the hard cases
-//! of a roadside unit beside a busy lane, with a parked car next to it.
+//! of a roadside unit beside a busy lane, with a parked car next to it: a
+//! queue, a cyclist along the car's edge, a phantom on the car, and a lane
+//! seen over parked cars, occupied by many cars passing a frame or two each.
 
 use cogrid_eval::Object;
 use cogrid_grid::Extent;
@@ -69,7 +71,7 @@ fn a_queued_car_is_traffic_a_cyclist_along_the_edge_and_a_phantom_are_not() {
         (x, -1.75)
     });
     // A cyclist along the parked car's lane-side edge: its centre is inside the
-    // static box (which reaches y = 3.0), its box covers a tenth of it.
+    // static box (which reaches y = 3.0), its box never covers the box's centre.
     let cyclist = track(2, 80, (1.8, 0.66), |k| (10.0 + 0.3 * k as f64, 3.1));
     // A phantom on the parked car: it jitters by 0.3 m, it does not travel.
     let phantom = track(3, 80, (4.4, 1.8), |k| (22.0 + 0.3 * (k % 2) as f64, 4.5));
@@ -83,4 +85,36 @@ fn a_queued_car_is_traffic_a_cyclist_along_the_edge_and_a_phantom_are_not() {
         occupied_by_traffic(&statics, &tracks(phantom), 5),
         [false, false]
     );
+}
+
+#[test]
+fn passes_of_a_frame_or_two_each_add_up() {
+    // Lane cells behind parked cars: each of 4 cars covers the object's
+    // centre on 2 frames only, 8 frames in all.
+    let statics = [parked(30.0, 2.0)];
+    let rows: Vec<TrackRow> = (0..4u64)
+        .flat_map(|c| {
+            let t0 = 30 * c as usize;
+            track(10 + c, 8, (4.6, 1.9), move |k| {
+                // 1.5 m per frame: the box (4.6 m) covers x = 30 on 2 or 3 frames.
+                (24.0 + 1.5 * k as f64, 1.6)
+            })
+            .into_iter()
+            .map(move |mut r| {
+                r.frame += t0;
+                r
+            })
+        })
+        .collect();
+    let all = tracks(rows);
+    let covering: usize = all
+        .rows
+        .iter()
+        .filter(|r| r.obox.contains(30.0, 2.0))
+        .count();
+    assert!((8..=12).contains(&covering), "{covering}");
+    assert_eq!(occupied_by_traffic(&statics, &all, 5), [true]);
+    // One pass alone is not enough.
+    let one = tracks(all.rows.iter().copied().filter(|r| r.id == 10).collect());
+    assert_eq!(occupied_by_traffic(&statics, &one, 5), [false]);
 }
