@@ -216,18 +216,20 @@ impl Pipeline {
                 })
                 .collect()
         };
-        // Static objects on which a travelling track stood were traffic: not
-        // reported, and their S cells become {P, S} in the map written and scored.
-        let mut map = map.clone();
+        // Static objects whose centre travelling tracks covered were traffic:
+        // not reported, and their S cells become {P, S} in the map written and
+        // scored (pass 3 is done with the map, so it is modified in place).
+        let mut map = map;
         let static_boxes = match &object_level {
             Some(ol) if cfg.track.traffic_min_frames > 0 => {
-                let traffic =
-                    occupied_by_traffic(&static_boxes, &ol.tracks, cfg.track.traffic_min_frames);
-                let (was_traffic, kept): (Vec<_>, Vec<_>) =
-                    static_boxes.into_iter().zip(traffic).partition(|(_, t)| *t);
-                let was_traffic: Vec<StaticBox> = was_traffic.into_iter().map(|(b, _)| b).collect();
+                let mut traffic =
+                    occupied_by_traffic(&static_boxes, &ol.tracks, cfg.track.traffic_min_frames)
+                        .into_iter();
+                let (was_traffic, kept): (Vec<StaticBox>, Vec<StaticBox>) = static_boxes
+                    .into_iter()
+                    .partition(|_| traffic.next().unwrap_or(false));
                 demote_traffic(&mut map, &was_traffic);
-                kept.into_iter().map(|(b, _)| b).collect()
+                kept
             }
             _ => static_boxes,
         };

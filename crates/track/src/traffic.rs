@@ -1,5 +1,5 @@
 //! Static objects that were traffic: a static cluster of the background map
-//! on which a travelling track stood.
+//! whose centre travelling tracks covered.
 //!
 //! The paper's map makes a cell S when it stayed occupied for `t_o` frames
 //! and was never free for `t_f` frames in a row. A fixed sensor beside a busy
@@ -10,7 +10,7 @@
 //! track: its cells are S, so they never give the D cells tracks are born
 //! from, and a phantom standing on one jitters without travelling.
 
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 
 use cogrid_dst_core::MapSet;
 use cogrid_grid::MapGrid;
@@ -56,36 +56,28 @@ pub const TRAFFIC_MIN_TRAVEL: f64 = 3.0;
 /// assert_eq!(occupied_by_traffic(&statics, &tracks, 0), [false]);
 /// ```
 pub fn occupied_by_traffic(statics: &[StaticBox], tracks: &Tracks, min_frames: usize) -> Vec<bool> {
-    let mut out = vec![false; statics.len()];
-    if min_frames == 0 || statics.is_empty() {
-        return out;
+    if min_frames == 0 {
+        return vec![false; statics.len()];
     }
-    // Farthest distance of each track from its first row.
-    let mut first: HashMap<u64, [f64; 2]> = HashMap::new();
-    let mut travel: HashMap<u64, f64> = HashMap::new();
+    // Per track: where it was first seen, and how far it got from there.
+    let mut travel: HashMap<u64, ([f64; 2], f64)> = HashMap::new();
     for r in &tracks.rows {
-        let f = *first.entry(r.id).or_insert([r.obox.x, r.obox.y]);
-        let d = (r.obox.x - f[0]).hypot(r.obox.y - f[1]);
-        let t = travel.entry(r.id).or_insert(0.0);
-        *t = t.max(d);
+        let (first, far) = travel.entry(r.id).or_insert(([r.obox.x, r.obox.y], 0.0));
+        *far = far.max((r.obox.x - first[0]).hypot(r.obox.y - first[1]));
     }
     // Frames on which some travelling track covered each object's centre.
-    let mut frames_on: Vec<std::collections::BTreeSet<usize>> =
-        vec![Default::default(); statics.len()];
+    let mut frames_on = vec![BTreeSet::new(); statics.len()];
     for r in &tracks.rows {
-        if travel.get(&r.id).copied().unwrap_or(0.0) < TRAFFIC_MIN_TRAVEL {
+        if travel[&r.id].1 < TRAFFIC_MIN_TRAVEL {
             continue;
         }
-        for (i, s) in statics.iter().enumerate() {
+        for (on, s) in frames_on.iter_mut().zip(statics) {
             if r.obox.contains(s.obox.x, s.obox.y) {
-                frames_on[i].insert(r.frame);
+                on.insert(r.frame);
             }
         }
     }
-    for (o, f) in out.iter_mut().zip(&frames_on) {
-        *o = f.len() >= min_frames;
-    }
-    out
+    frames_on.iter().map(|on| on.len() >= min_frames).collect()
 }
 
 /// Turns the S cells of `map` inside each of `boxes` (cell centres within
