@@ -128,38 +128,88 @@ impl Pipeline {
 
         // Pass 3: final grids (map-priority fusion), objects and scores per filter mode.
         let t = Instant::now();
-        let fusion = MapFusion::new(&map);
         let protocol = protocol(cfg, truth)?;
-        let roi_window = filter_window(cfg, fusion.geometry(), &protocol)?;
+        let map_geometry = *map.geometry();
+        let roi_window = filter_window(cfg, &map_geometry, &protocol)?;
         let dbscan = Dbscan {
             eps: cfg.eval.dbscan_eps,
             min_points: cfg.eval.dbscan_min_points,
         };
         let visibility = visibility(&observed, frames);
-        let mut filters = Vec::new();
-        let mut object_level = None;
-        for (i, mode) in cfg.filter_modes().into_iter().enumerate() {
-            let pb = self.bar(n, &format!("final {}", mode_name(mode)));
-            let pass = FinalPass {
-                cfg,
-                observed: &observed,
-                map: &map,
-                fusion: &fusion,
-                protocol: &protocol,
-                roi_window,
-                dbscan,
-                truth,
-                frames,
-                visibility: visibility.as_ref(),
-                outputs: if i == 0 { Some(&outputs) } else { None },
-            };
-            let (scores, tracked) = pass.run(mode, &pb)?;
-            pb.finish_and_clear();
-            filters.push(scores);
-            if tracked.is_some() {
-                object_level = tracked;
+        let final_passes = |map: &MapGrid| -> Result<_, PipelineError> {
+            let fusion = MapFusion::new(map);
+            let mut filters = Vec::new();
+            let mut object_level = None;
+            for (i, mode) in cfg.filter_modes().into_iter().enumerate() {
+                let pb = self.bar(n, &format!("final {}", mode_name(mode)));
+                let pass = FinalPass {
+                    cfg,
+                    observed: &observed,
+                    map,
+                    fusion: &fusion,
+                    protocol: &protocol,
+                    roi_window,
+                    dbscan,
+                    truth,
+                    frames,
+                    visibility: visibility.as_ref(),
+                    outputs: if i == 0 { Some(&outputs) } else { None },
+                };
+                let (scores, tracked) = pass.run(mode, &pb)?;
+                pb.finish_and_clear();
+                filters.push(scores);
+                if tracked.is_some() {
+                    object_level = tracked;
+                }
             }
-        }
+            Ok((filters, object_level))
+        };
+        let (mut filters, mut object_level) = final_passes(&map)?;
+
+        // Static objects: the map's S clusters, split into single objects by
+        // the object level (or the plain clusters without it).
+        let static_boxes: Vec<StaticBox> = if cfg.track.enabled {
+            static_objects(&map, dbscan, &cfg.track.priors)?
+        } else {
+            extract_objects(&map, is_static, dbscan)?
+                .into_iter()
+                .map(|o| {
+                    let e = o.extent;
+                    StaticBox {
+                        object: o,
+                        obox: OrientedBox::new(
+                            (e.min_x + e.max_x) / 2.0,
+                            (e.min_y + e.max_y) / 2.0,
+                            0.0,
+                            e.max_x - e.min_x,
+                            e.max_y - e.min_y,
+                        ),
+                    }
+                })
+                .collect()
+        };
+        // Static objects whose centre travelling tracks covered were traffic:
+        // not reported, and their S cells become {P, S} in the map written and
+        // scored. The final grids read the map, so when some were traffic,
+        // pass 3 runs once more on the corrected map (its tracks and scores
+        // replace the first run's; the static objects stay as decided here).
+        let mut map = map;
+        let static_boxes = match &object_level {
+            Some(ol) if cfg.track.traffic_min_frames > 0 => {
+                let mut traffic =
+                    occupied_by_traffic(&static_boxes, &ol.tracks, cfg.track.traffic_min_frames)
+                        .into_iter();
+                let (was_traffic, kept): (Vec<StaticBox>, Vec<StaticBox>) = static_boxes
+                    .into_iter()
+                    .partition(|_| traffic.next().unwrap_or(false));
+                if !was_traffic.is_empty() {
+                    demote_traffic(&mut map, &was_traffic);
+                    (filters, object_level) = final_passes(&map)?;
+                }
+                kept
+            }
+            _ => static_boxes,
+        };
         let final_s = t.elapsed().as_secs_f64();
 
         // The object level: smoothed tracks, scored, written and drawn.
@@ -193,46 +243,6 @@ impl Pipeline {
             None => None,
         };
 
-        // The background map: pictures, grid file, static objects, cell scores.
-        // Static objects: the map's S clusters, split into single objects by
-        // the object level (or the plain clusters without it).
-        let static_boxes: Vec<StaticBox> = if cfg.track.enabled {
-            static_objects(&map, dbscan, &cfg.track.priors)?
-        } else {
-            extract_objects(&map, is_static, dbscan)?
-                .into_iter()
-                .map(|o| {
-                    let e = o.extent;
-                    StaticBox {
-                        object: o,
-                        obox: OrientedBox::new(
-                            (e.min_x + e.max_x) / 2.0,
-                            (e.min_y + e.max_y) / 2.0,
-                            0.0,
-                            e.max_x - e.min_x,
-                            e.max_y - e.min_y,
-                        ),
-                    }
-                })
-                .collect()
-        };
-        // Static objects whose centre travelling tracks covered were traffic:
-        // not reported, and their S cells become {P, S} in the map written and
-        // scored (pass 3 is done with the map, so it is modified in place).
-        let mut map = map;
-        let static_boxes = match &object_level {
-            Some(ol) if cfg.track.traffic_min_frames > 0 => {
-                let mut traffic =
-                    occupied_by_traffic(&static_boxes, &ol.tracks, cfg.track.traffic_min_frames)
-                        .into_iter();
-                let (was_traffic, kept): (Vec<StaticBox>, Vec<StaticBox>) = static_boxes
-                    .into_iter()
-                    .partition(|_| traffic.next().unwrap_or(false));
-                demote_traffic(&mut map, &was_traffic);
-                kept
-            }
-            _ => static_boxes,
-        };
         // Scored at the boxes' centres when the object level fitted them
         // (a parked car seen from one side has its cells' mean off centre).
         let statics: Vec<Object> = static_boxes
@@ -254,7 +264,7 @@ impl Pipeline {
         };
         let (map_cells, map_cells_observed) = match truth.and_then(|tr| tr.raster.as_ref()) {
             Some(raster) => {
-                let ov = Lattice::new(cfg.resolution)?.overlap(fusion.geometry(), &roi_window)?;
+                let ov = Lattice::new(cfg.resolution)?.overlap(&map_geometry, &roi_window)?;
                 let (all, observed) = crate::scoring::score_map(
                     &map.window(ov.in_a)?,
                     &seen.window(ov.in_a)?,
@@ -269,7 +279,7 @@ impl Pipeline {
         outputs.static_objects(&static_boxes)?;
         if let Some(tr) = truth.and_then(|t| t.raster.as_ref()) {
             let mid = frames.frame_time(n / 2);
-            outputs.truth_picture(&tr(fusion.geometry(), mid), "truth_mid.png")?;
+            outputs.truth_picture(&tr(&map_geometry, mid), "truth_mid.png")?;
         }
 
         let report = Report {
@@ -280,7 +290,7 @@ impl Pipeline {
             skipped: observed.skipped.clone(),
             warnings: run_warnings(cfg, frames, n, &observed.stalled),
             unassigned_scans: frames.unassigned_scans(),
-            map_geometry: *fusion.geometry(),
+            map_geometry,
             map_counts: crate::report::map_counts(&map),
             times: PassTimes {
                 observe_s,
