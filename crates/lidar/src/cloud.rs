@@ -62,19 +62,35 @@ impl PointCloud {
     /// assert_ne!(a.digest(), b.digest());
     /// ```
     pub fn digest(&self) -> u64 {
-        // A multiply–rotate mix (wyhash-like constants) over the raw bits.
+        // A multiply–rotate mix (wyhash-like constants) over the raw bits, in
+        // four independent lanes (two points' coordinates give three words,
+        // two intensities one) so the multiplies overlap instead of waiting
+        // on one another; the lanes are folded at the end.
         const K: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut h = (self.len() as u64).wrapping_mul(K) ^ 0xA076_1D64_78BD_642F;
-        let mut mix = |v: u64| {
-            h = (h ^ v).wrapping_mul(K).rotate_left(29);
-        };
-        for p in &self.xyz {
-            mix(u64::from(p.x.to_bits()) | (u64::from(p.y.to_bits()) << 32));
-            mix(u64::from(p.z.to_bits()));
+        let seed = (self.len() as u64).wrapping_mul(K) ^ 0xA076_1D64_78BD_642F;
+        let mix = |h: u64, v: u64| (h ^ v).wrapping_mul(K).rotate_left(29);
+        let word = |lo: f32, hi: f32| u64::from(lo.to_bits()) | (u64::from(hi.to_bits()) << 32);
+        let mut h = [seed, seed ^ 1, seed ^ 2, seed ^ 3];
+        let pairs = self.xyz.chunks_exact(2);
+        let last = pairs.remainder().first().copied();
+        for p in pairs {
+            h[0] = mix(h[0], word(p[0].x, p[0].y));
+            h[1] = mix(h[1], word(p[0].z, p[1].x));
+            h[2] = mix(h[2], word(p[1].y, p[1].z));
         }
-        for i in &self.intensity {
-            mix(u64::from(i.to_bits()));
+        if let Some(p) = last {
+            h[0] = mix(h[0], word(p.x, p.y));
+            h[1] = mix(h[1], u64::from(p.z.to_bits()));
         }
+        let pairs = self.intensity.chunks_exact(2);
+        let last = pairs.remainder().first().copied();
+        for i in pairs {
+            h[3] = mix(h[3], word(i[0], i[1]));
+        }
+        if let Some(i) = last {
+            h[3] = mix(h[3], u64::from(i.to_bits()));
+        }
+        let h = h.iter().fold(seed, |acc, &l| mix(acc, l));
         h ^ (h >> 31)
     }
 
