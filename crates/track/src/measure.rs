@@ -226,15 +226,8 @@ pub(crate) fn touching(cells: &[[f64; 2]], grid: &CategoricalGrid) -> f64 {
 
 /// The D cells of `grid` as `(col, row)`, row-major.
 pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
-    let mut cells = Vec::new();
-    for (row, values) in grid.rows().enumerate() {
-        for (col, v) in values.iter().enumerate() {
-            if *v == FocalSet::D {
-                cells.push((col, row));
-            }
-        }
-    }
-    cells
+    let d = FocalSet::D.bits();
+    cells_where(grid, |b| b == d)
 }
 
 /// Centres of the occupied cells whose decision leaves "dynamic" open without
@@ -242,17 +235,38 @@ pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
 /// where the map is uncertain).
 pub(crate) fn ambiguous_cells(grid: &CategoricalGrid) -> Vec<[f64; 2]> {
     let g = grid.geometry();
-    let ambiguous = [FocalSet::M, FocalSet::I | FocalSet::D, FocalSet::O];
-    let mut out = Vec::new();
+    // D with I or S or both, without F: exactly {I,D}, {S,D} and {I,S,D}.
+    let (f, d) = (FocalSet::F.bits(), FocalSet::D.bits());
+    cells_where(grid, |b| b & (f | d) == d && b != d)
+        .into_iter()
+        .map(|(col, row)| {
+            let (x, y) = g.cell_center(col, row);
+            [x, y]
+        })
+        .collect()
+}
+
+/// The `(col, row)` of the cells whose byte satisfies `hit`, row-major. The
+/// grid is scanned 64 cells at a time with a branch-free test, so the
+/// frame-sized grids (millions of cells, few of them occupied) are skipped
+/// at memory speed; only blocks with a hit are scanned cell by cell.
+fn cells_where(grid: &CategoricalGrid, hit: impl Fn(u8) -> bool + Copy) -> Vec<(usize, usize)> {
+    const BLOCK: usize = 64;
+    let mut cells = Vec::new();
     for (row, values) in grid.rows().enumerate() {
-        for (col, v) in values.iter().enumerate() {
-            if ambiguous.contains(v) {
-                let (x, y) = g.cell_center(col, row);
-                out.push([x, y]);
+        let bytes = FocalSet::as_bytes(values);
+        for (k, block) in bytes.chunks(BLOCK).enumerate() {
+            if !block.iter().fold(false, |any, &b| any | hit(b)) {
+                continue;
+            }
+            for (i, &b) in block.iter().enumerate() {
+                if hit(b) {
+                    cells.push((k * BLOCK + i, row));
+                }
             }
         }
     }
-    out
+    cells
 }
 
 /// Clusters of `cells` (DBSCAN), as lists of indices into `cells`; noise is dropped.
@@ -320,4 +334,57 @@ pub(crate) fn split_along(
         start = cut;
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Grids of any size (blocks cut mid-row included), mostly passable with
+    /// occupied cells of every kind scattered.
+    fn grid() -> impl Strategy<Value = CategoricalGrid> {
+        (1usize..150, 1usize..6).prop_flat_map(|(w, h)| {
+            prop::collection::vec(prop_oneof![8 => Just(9u8), 1 => 0u8..16], w * h).prop_map(
+                move |bytes| {
+                    let geometry = GridGeometry {
+                        origin_x: -3.0,
+                        origin_y: 2.0,
+                        resolution: 0.2,
+                        width: w,
+                        height: h,
+                    };
+                    let mut g = CategoricalGrid::filled(geometry, FocalSet::THETA);
+                    for (i, b) in bytes.into_iter().enumerate() {
+                        g[(i % w, i / w)] = FocalSet::from_bits_truncate(b);
+                    }
+                    g
+                },
+            )
+        })
+    }
+
+    proptest! {
+        /// The block scan finds exactly the cells a plain scan finds, in order.
+        #[test]
+        fn block_scan_matches_the_plain_definitions(g in grid()) {
+            let geo = *g.geometry();
+            let mut dynamic = Vec::new();
+            let mut ambiguous = Vec::new();
+            for row in 0..geo.height {
+                for col in 0..geo.width {
+                    let v = g[(col, row)];
+                    if v == FocalSet::D {
+                        dynamic.push((col, row));
+                    }
+                    if [FocalSet::M, FocalSet::I | FocalSet::D, FocalSet::O].contains(&v) {
+                        let (x, y) = geo.cell_center(col, row);
+                        ambiguous.push([x, y]);
+                    }
+                }
+            }
+            prop_assert_eq!(dynamic_cells(&g), dynamic);
+            prop_assert_eq!(ambiguous_cells(&g), ambiguous);
+        }
+    }
 }
