@@ -38,6 +38,8 @@ use std::f32::consts::PI;
 /// (window-local cell units).
 pub(crate) struct PolarBins {
     bins: Vec<BinRay>,
+    /// Per bin, the best ray of the current pass: key bits << 32 | !index.
+    best: Vec<u64>,
     scale: f32,
 }
 
@@ -66,32 +68,58 @@ impl PolarBins {
                 };
                 n
             ],
+            best: Vec::new(),
             scale: n as f32 / (2.0 * PI),
         }
     }
 
-    /// Offers every `[dx, dy, key]` in turn (each bin keeps the largest `key`, its squared range clipped at the reach), in a
-    /// loop of its own (the point pass stays short; this one has no
-    /// unpredictable branch).
+    /// Offers every `[dx, dy, key]` in turn: each bin keeps the ray with the
+    /// largest `key` (the first of equal keys; keys that are not > 0 are never
+    /// kept), as if offered one by one.
+    ///
+    /// Two loops per block of rays: the bins of the block (the `atan2`
+    /// vectorises), then a running maximum per bin of `key` packed with the
+    /// ray's index into one `u64`. Writing a bin's slot in the same loop that
+    /// computes its address made every slot load wait on (or be replayed after)
+    /// the previous store, as consecutive returns often share a bin.
     #[inline(never)]
     pub(crate) fn offer_all(&mut self, rays: &[[f32; 3]]) {
+        // Indices are u32 (with !index in the low half), so at most 2^32 − 1
+        // rays per pass; a larger slice is offered in passes.
+        for pass in rays.chunks(u32::MAX as usize) {
+            self.offer_pass(pass);
+        }
+    }
+
+    fn offer_pass(&mut self, rays: &[[f32; 3]]) {
+        const BLOCK: usize = 256;
         let last = self.bins.len() as i32 - 1;
-        for &[dx, dy, key] in rays {
-            let a = fast_atan2(dy, dx) + PI;
-            let b = ((a * self.scale) as i32).clamp(0, last) as usize;
-            let slot = &mut self.bins[b];
-            // Branch-free keep-the-farther: which return of a bin is farther
-            // is unpredictable, and a mispredicted branch costs more than the
-            // blend of three words.
-            let mask = 0u32.wrapping_sub((key > slot.key) as u32);
-            let blend = |new: f32, old: f32| {
-                f32::from_bits((new.to_bits() & mask) | (old.to_bits() & !mask))
-            };
-            *slot = BinRay {
-                key: blend(key, slot.key),
-                dx: blend(dx, slot.dx),
-                dy: blend(dy, slot.dy),
-            };
+        self.best.clear();
+        self.best.resize(self.bins.len(), 0);
+        let mut bin = [0u32; BLOCK];
+        for (k, block) in rays.chunks(BLOCK).enumerate() {
+            for (b, &[dx, dy, _]) in bin.iter_mut().zip(block) {
+                let a = fast_atan2(dy, dx) + PI;
+                *b = ((a * self.scale) as i32).clamp(0, last) as u32;
+            }
+            let base = (k * BLOCK) as u32;
+            for (j, (&b, &[_, _, key])) in bin.iter().zip(block).enumerate() {
+                // Keys > 0 order as their bits; !index makes the earlier ray
+                // of two equal keys the larger. 0 is an empty slot.
+                let packed = ((key.to_bits() as u64) << 32) | !(base + j as u32) as u64;
+                let packed = if key > 0.0 { packed } else { 0 };
+                let slot = &mut self.best[b as usize];
+                *slot = (*slot).max(packed);
+            }
+        }
+        // Merge into the bins (earlier passes win ties, as one by one).
+        for (slot, &best) in self.bins.iter_mut().zip(&self.best) {
+            if best != 0 {
+                let [dx, dy, key] = rays[!(best as u32) as usize];
+                if key > slot.key {
+                    *slot = BinRay { key, dx, dy };
+                }
+            }
         }
     }
 
@@ -138,6 +166,75 @@ mod tests {
             let e = (fast_atan2(y, x) - y.atan2(x)).abs();
             prop_assert!(e < 2e-5, "error {e}");
         }
+    }
+
+    /// The one-by-one offer (the implementation before the packed maximum).
+    fn offer_one_by_one(b: &mut PolarBins, rays: &[[f32; 3]]) {
+        let last = b.bins.len() as i32 - 1;
+        for &[dx, dy, key] in rays {
+            let a = fast_atan2(dy, dx) + PI;
+            let k = ((a * b.scale) as i32).clamp(0, last) as usize;
+            let slot = &mut b.bins[k];
+            if key > slot.key {
+                *slot = BinRay { key, dx, dy };
+            }
+        }
+    }
+
+    fn bits(b: &PolarBins) -> Vec<[u32; 3]> {
+        b.rays()
+            .map(|r| [r.key.to_bits(), r.dx.to_bits(), r.dy.to_bits()])
+            .collect()
+    }
+
+    /// A ray from a few integer parameters: directions near bin edges and
+    /// the axes, keys from a small set (many ties) including 0, negative,
+    /// infinite and NaN keys.
+    fn ray(a: u16, r: u8, k: u8) -> [f32; 3] {
+        let ang = a as f32 * (std::f32::consts::TAU / 997.0) - PI;
+        let d = 0.5 + r as f32;
+        let key = match k % 9 {
+            0 => 0.0,
+            1 => -1.0,
+            2 => f32::NAN,
+            3 => f32::INFINITY,
+            4 => 3.0,
+            5 => 3.0,
+            6 => f32::MIN_POSITIVE,
+            _ => d * d,
+        };
+        [d * ang.cos(), d * ang.sin(), key]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+        /// The blocked, packed offer keeps exactly the rays of the one-by-one
+        /// offer, also over several calls.
+        #[test]
+        fn packed_offer_matches_one_by_one(
+            n_bins in 1usize..40,
+            first in proptest::collection::vec((0u16..997, 0u8..50, 0u8..9), 0..700),
+            second in proptest::collection::vec((0u16..997, 0u8..50, 0u8..9), 0..300),
+        ) {
+            let first: Vec<_> = first.into_iter().map(|(a, r, k)| ray(a, r, k)).collect();
+            let second: Vec<_> = second.into_iter().map(|(a, r, k)| ray(a, r, k)).collect();
+            let (mut fast, mut slow) = (PolarBins::new(n_bins), PolarBins::new(n_bins));
+            fast.offer_all(&first);
+            offer_one_by_one(&mut slow, &first);
+            prop_assert_eq!(bits(&fast), bits(&slow));
+            fast.offer_all(&second);
+            offer_one_by_one(&mut slow, &second);
+            prop_assert_eq!(bits(&fast), bits(&slow));
+        }
+    }
+
+    #[test]
+    fn first_of_equal_keys_is_kept() {
+        let mut b = PolarBins::new(1);
+        b.offer_all(&[[1.0, 0.0, 2.0], [2.0, 0.0, 2.0], [3.0, 0.0, 1.0]]);
+        b.offer_all(&[[4.0, 0.0, 2.0]]);
+        let rays: Vec<_> = b.rays().collect();
+        assert_eq!((rays.len(), rays[0].dx), (1, 1.0));
     }
 
     #[test]
