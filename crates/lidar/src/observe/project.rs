@@ -28,9 +28,10 @@ use crate::classes::PointClassifier;
 use crate::observe::footprint::{ego_pose_2d, rasterise_footprint};
 use crate::observe::free_space::PolarBins;
 use crate::observe::lattice::CellRect;
+use crate::observe::traverse::traverse_marking;
 use crate::observe::{
-    traverse_cells, CropBox, FreeSpaceMode, MassModel, Observation, ObservationGrid,
-    ObservationLattice, ObservationStats, ObserveError, SensorConfig, SourceId,
+    CropBox, FreeSpaceMode, MassModel, Observation, ObservationGrid, ObservationLattice,
+    ObservationStats, ObserveError, SensorConfig, SourceId,
 };
 use crate::{PointCloud, Segmentation};
 
@@ -640,12 +641,16 @@ fn trace_bins<const GRADED: bool>(bins: &PolarBins, l: &Local, canvas: &mut Canv
 fn trace<const GRADED: bool>(l: &Local, dx: f32, dy: f32, canvas: &mut Canvas) {
     let [x0, y0, x1, y1] = l.segment(dx, dy);
     let (w, h) = (canvas.w, canvas.h);
-    let code = &mut canvas.code;
-    let free = &mut canvas.free;
-    traverse_cells(x0, y0, x1, y1, w, h, |c| {
+    // Slices, not the vectors: their pointers and lengths then stay in
+    // registers (a store through a `&mut Vec` reloads them).
+    let code = &mut canvas.code[..];
+    let free = &mut canvas.free[..];
+    // Marking the same cell twice in a row is harmless for the flag; the
+    // count only takes the marks that `traverse_marking` counts.
+    traverse_marking(x0, y0, x1, y1, w, h, |c, counted| {
         code[c] |= FREE;
         if GRADED {
-            free[c] = free[c].saturating_add(1);
+            free[c] = free[c].saturating_add(counted as u16);
         }
     });
 }

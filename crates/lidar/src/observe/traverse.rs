@@ -100,7 +100,45 @@ pub(crate) fn traverse_span(
     y1: f32,
     width: usize,
     height: usize,
-    visit: impl FnMut(usize),
+    mut visit: impl FnMut(usize),
+) -> Option<(usize, usize)> {
+    traverse_impl::<false>(x0, y0, x1, y1, width, height, |i, _| visit(i))
+}
+
+/// Marks the cells of [`traverse_cells`] for an idempotent marker:
+/// `mark(i, true)` for every visited cell, in the same order, and in between
+/// possibly `mark(i, false)` for the cell `i` that the next call marks with
+/// `true` (so a flag set on every call, or a count added when the second
+/// argument is `true`, ends as with [`traverse_cells`]).
+///
+/// That slack lets the usual case (integer stepper, both ends in the window)
+/// run one branch-free iteration per step along the major axis with at most
+/// one step along the minor axis in it, instead of one per cell with a
+/// decision of the axis each time.
+#[inline(always)]
+pub(crate) fn traverse_marking(
+    x0: f32,
+    y0: f32,
+    x1: f32,
+    y1: f32,
+    width: usize,
+    height: usize,
+    mark: impl FnMut(usize, bool),
+) {
+    traverse_impl::<true>(x0, y0, x1, y1, width, height, mark);
+}
+
+/// The traversal; `MARK`: in the slack of [`traverse_marking`] (the span is
+/// then not computed).
+#[inline(always)]
+fn traverse_impl<const MARK: bool>(
+    x0: f32,
+    y0: f32,
+    x1: f32,
+    y1: f32,
+    width: usize,
+    height: usize,
+    mut visit: impl FnMut(usize, bool),
 ) -> Option<(usize, usize)> {
     if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
         return None;
@@ -137,7 +175,10 @@ pub(crate) fn traverse_span(
             inc_x: FIX as i64 * fdy,
             inc_y: FIX as i64 * fdx,
         };
-        walk(ends, st, width, height, visit)
+        if MARK && mark_inside(ends, &st, width, height, &mut visit) {
+            return None;
+        }
+        walk(ends, st, width, height, |i| visit(i, true))
     } else {
         let inv_dx = if dx != 0.0 { 1.0 / adx } else { f32::INFINITY };
         let inv_dy = if dy != 0.0 { 1.0 / ady } else { f32::INFINITY };
@@ -155,8 +196,74 @@ pub(crate) fn traverse_span(
             inc_x: inv_dx,
             inc_y: inv_dy,
         };
-        walk(ends, st, width, height, visit)
+        walk(ends, st, width, height, |i| visit(i, true))
     }
+}
+
+/// The marking walk of [`traverse_marking`] when both ends are in the window
+/// (`false`, nothing marked, otherwise).
+///
+/// With `inc_y ≥ inc_x` (|Δx| ≥ |Δy| in fixed point) the stepper never takes
+/// two y steps in a row while x steps are left: after a y step at
+/// `t_y < t_x`, `t_y + inc_y ≥ t_y + inc_x ≥ t_x` because `t_x − inc_x` (the
+/// previous x step's time, or ≤ 0 before the first: `t_x0 ≤ inc_x` as the
+/// start is at most one cell from its first boundary) was ≤ `t_y` then. So
+/// each x step is preceded by at most one y step, decided by the same
+/// comparison as [`walk`]'s. With `inc_x > inc_y` the same holds with the
+/// axes swapped (strictly: ties go to x). Once the major axis is done, only
+/// minor steps are left.
+#[inline(always)]
+fn mark_inside(
+    e: Ends,
+    st: &IntStepper,
+    width: usize,
+    height: usize,
+    mark: &mut impl FnMut(usize, bool),
+) -> bool {
+    let (w, h) = (width as i64, height as i64);
+    let inside = |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h;
+    if !(inside(e.cx, e.cy) && inside(e.ex, e.ey)) {
+        return false;
+    }
+    let mut left_x = (e.ex - e.cx).abs();
+    let mut left_y = (e.ey - e.cy).abs();
+    let mut idx = (e.cy * w + e.cx) as usize;
+    let (sx, sy) = (e.step_x as isize, (e.step_y * w) as isize);
+    let (mut t_x, mut t_y) = (st.t_x, st.t_y);
+    if st.inc_y >= st.inc_x {
+        while left_x > 0 {
+            let y = (left_y > 0) & (t_y < t_x);
+            mark(idx, y);
+            idx = idx.wrapping_add_signed(if y { sy } else { 0 });
+            t_y += if y { st.inc_y } else { 0 };
+            left_y -= y as i64;
+            mark(idx, true);
+            idx = idx.wrapping_add_signed(sx);
+            t_x += st.inc_x;
+            left_x -= 1;
+        }
+        for _ in 0..left_y {
+            mark(idx, true);
+            idx = idx.wrapping_add_signed(sy);
+        }
+    } else {
+        while left_y > 0 {
+            let x = (left_x > 0) & (t_x <= t_y);
+            mark(idx, x);
+            idx = idx.wrapping_add_signed(if x { sx } else { 0 });
+            t_x += if x { st.inc_x } else { 0 };
+            left_x -= x as i64;
+            mark(idx, true);
+            idx = idx.wrapping_add_signed(sy);
+            t_y += st.inc_y;
+            left_y -= 1;
+        }
+        for _ in 0..left_x {
+            mark(idx, true);
+            idx = idx.wrapping_add_signed(sx);
+        }
+    }
+    true
 }
 
 /// Start and end cells and step directions of a traversal.
@@ -369,6 +476,38 @@ mod tests {
             let mut v = Vec::new();
             traverse_cells(x0, y0, x1, y1, 40, 40, |i| v.push(i));
             prop_assert_eq!(v, float_cells(x0, y0, x1, y1, 40, 40));
+        }
+
+        /// The marking walk marks (with `true`) exactly the cells of the
+        /// traversal, in order; a `false` mark is always followed by the
+        /// `true` mark of the same cell.
+        #[test]
+        fn marking_matches_the_traversal(
+            x0 in -5.0f32..45.0, y0 in -5.0f32..45.0, x1 in -5.0f32..45.0, y1 in -5.0f32..45.0,
+            snap in 0u8..4, big in proptest::bool::ANY,
+        ) {
+            // Ties: coordinates on cell edges, half cells, exact diagonals.
+            let q = |v: f32| match snap {
+                0 => v,
+                1 => v.round(),
+                2 => (v * 2.0).round() / 2.0,
+                _ => (v * 4.0).round() / 4.0,
+            };
+            let (x0, y0, x1, y1) = (q(x0), q(y0), q(x1), q(y1));
+            // A long segment in a large window, or a short one in a small window.
+            let (k, w, h) = if big { (97.0, 4400, 4400) } else { (1.0, 40, 40) };
+            let (x0, y0, x1, y1) = (x0 * k, y0 * k, x1 * k, y1 * k);
+            let mut want = Vec::new();
+            traverse_cells(x0, y0, x1, y1, w, h, |i| want.push(i));
+            let mut got = Vec::new();
+            traverse_marking(x0, y0, x1, y1, w, h, |i, c| got.push((i, c)));
+            let counted: Vec<usize> = got.iter().filter(|m| m.1).map(|m| m.0).collect();
+            prop_assert_eq!(&counted, &want);
+            for (k, m) in got.iter().enumerate() {
+                if !m.1 {
+                    prop_assert_eq!(got.get(k + 1), Some(&(m.0, true)));
+                }
+            }
         }
 
         /// The span is the first and last visited cell, inside or partly outside the window.
