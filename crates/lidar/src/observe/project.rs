@@ -442,7 +442,9 @@ impl Projector {
                     st.obstacle += 1;
                 }
                 if qx >= 0.0 && qy >= 0.0 && qx < wf && qy < hf {
-                    let (c, r) = (qx as usize, qy as usize);
+                    // In [0, w) × [0, h) here: through u32, the conversion
+                    // is one instruction (to usize it needs a range fix-up).
+                    let (c, r) = (qx as u32 as usize, qy as u32 as usize);
                     let idx = r * w + c;
                     if is_ground {
                         canvas.code[idx] |= FREE;
