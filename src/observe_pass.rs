@@ -10,6 +10,7 @@ use cogrid_lidar::observe::{
     fuse, fuse_with, FusedObservation, Observation, ObservationGrid, ObservationLattice,
     ObserveError, Projector, ScanInput, SensorConfig, SourceId,
 };
+use cogrid_lidar::Segmentation;
 use std::borrow::Cow;
 
 use cogrid_dst_core::FocalSet;
@@ -190,9 +191,9 @@ pub fn observe_all(
     let results: Vec<Result<(FrameObservation, usize, usize), PipelineError>> = (0..n)
         .into_par_iter()
         .map_init(
-            || GroundSegmenter::new(cfg.ground.clone()),
-            |seg, k| {
-                let mut r = observe_one(cfg, frames, &projectors, &classes, seg, k);
+            || (GroundSegmenter::new(cfg.ground.clone()), Vec::new()),
+            |(seg, segs), k| {
+                let mut r = observe_one(cfg, frames, &projectors, &classes, seg, segs, k);
                 if let (Some(spill), Ok((f, _, _))) = (&spill, &mut r) {
                     // Only the small parts stay in memory.
                     spill.write(k, &f.fused, &f.evidence)?;
@@ -277,6 +278,7 @@ fn observe_one(
     projectors: &[Projector],
     classes: &SemanticKittiClasses,
     seg: &mut GroundSegmenter,
+    segs: &mut Vec<Segmentation>,
     k: usize,
 ) -> Result<(FrameObservation, usize, usize), PipelineError> {
     let time = frames.frame_time(k);
@@ -289,10 +291,15 @@ fn observe_one(
             message: "no scan in this frame".into(),
         });
     }
-    let segs: Vec<_> = scans.iter().map(|s| seg.segment(&s.cloud)).collect();
+    // The segmentations' buffers are the thread's, reused frame after frame.
+    segs.resize_with(scans.len().max(segs.len()), Segmentation::default);
+    for (s, out) in scans.iter().zip(segs.iter_mut()) {
+        seg.segment_into(&s.cloud, out);
+    }
+    let segs = &segs[..scans.len()];
     let inputs: Vec<(&Projector, ScanInput<'_>)> = scans
         .iter()
-        .zip(&segs)
+        .zip(segs)
         .map(|(s, sg)| {
             let mut input = ScanInput::new(s.time, SourceId(s.source as u32), &s.cloud, sg, s.pose);
             if cfg.use_labels && s.cloud.has_labels() {

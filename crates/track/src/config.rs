@@ -117,6 +117,14 @@ pub struct TrackConfig {
     /// ([`occupied_by_traffic`](crate::occupied_by_traffic)). 0: off (the
     /// paper's map as it is). Default 5, the map's default `t_o`.
     pub traffic_min_frames: usize,
+    /// Fragments of one object are joined: a cluster no track reached joins
+    /// the cells a confirmed track claimed, or another such cluster, when
+    /// together they fit in one box (the track's, or the vehicle prior grown
+    /// by `claim_margin`) and the grid saw fewer than half of the cells in
+    /// the gap between them free. A car seen by sparse beams comes as strips
+    /// with unobserved roof between them; two objects apart show free ground
+    /// between them where the sensor sees it. Default true.
+    pub adopt_fragments: bool,
     /// Size priors by class.
     pub priors: SizePriors,
 }
@@ -139,6 +147,7 @@ impl Default for TrackConfig {
             measurement_sigma: 0.15,
             weak_min_speed: 0.5,
             traffic_min_frames: 5,
+            adopt_fragments: true,
             motion: MotionKind::default(),
             moving_speed: 0.7,
             split_groups: true,

@@ -4,7 +4,9 @@
 //! N frames, deaths after a gap longer than the bridgeable one. Every track
 //! keeps what it measured; [`Tracker::finish`] smooths it offline.
 
+use cogrid_dst_core::FocalSet;
 use cogrid_eval::{assign_costs, Dbscan};
+use cogrid_grid::CategoricalGrid;
 
 use crate::boxfit::wrap_angle;
 use crate::measure::{
@@ -190,7 +192,7 @@ impl Tracker {
                 OrientedBox::new(p.position[0], p.position[1], t.heading, l, w)
             })
             .collect();
-        let parts = self.claim(&groups, &centres, &preds);
+        let parts = self.claim(&groups, &centres, &preds, input.grid);
         let parts = self.split_parts(parts, input.time, g.resolution);
 
         let meas: Vec<(Measurement, Option<usize>)> = parts
@@ -424,6 +426,7 @@ impl Tracker {
         groups: &[Vec<usize>],
         centres: &[[f64; 2]],
         preds: &[OrientedBox],
+        grid: &CategoricalGrid,
     ) -> Vec<(Vec<[f64; 2]>, Option<usize>)> {
         let margin = self.cfg.claim_margin;
         let reach: Vec<f64> = preds
@@ -437,6 +440,7 @@ impl Tracker {
         };
         let mut owned: Vec<Vec<[f64; 2]>> = vec![Vec::new(); preds.len()];
         let mut parts = Vec::new();
+        let mut unclaimed: Vec<Vec<[f64; 2]>> = Vec::new();
         for group in groups {
             let n = group.len() as f64;
             let (mx, my) = group.iter().fold((0.0, 0.0), |(x, y), &i| {
@@ -467,7 +471,7 @@ impl Tracker {
                 }
             }
             match kept.len() {
-                0 => parts.push((group.iter().map(|&i| centres[i]).collect(), None)),
+                0 => unclaimed.push(group.iter().map(|&i| centres[i]).collect()),
                 1 => owned[kept[0]].extend(group.iter().map(|&i| centres[i])),
                 _ => {
                     for &i in group {
@@ -486,6 +490,49 @@ impl Tracker {
                 }
             }
         }
+        // Fragments of one object: a group no track reached joins the cells a
+        // confirmed track claimed, or another such group, when together they
+        // fit in one box (the track's, or a car's) and the grid saw most of
+        // the gap between them not free (`one_object`). A car seen by sparse beams comes as strips with
+        // unobserved roof between them; two objects a car's length apart
+        // show free ground between them wherever the sensor sees it.
+        if self.cfg.adopt_fragments {
+            let car = self.cfg.priors.vehicle;
+            let mut i = 0;
+            while i < unclaimed.len() {
+                let owner = (0..preds.len())
+                    .filter(|&t| self.live[t].confirmed && !owned[t].is_empty())
+                    .filter(|&t| {
+                        let [l, w] = [preds[t].length, preds[t].width];
+                        one_object(
+                            &owned[t],
+                            &unclaimed[i],
+                            preds[t].heading,
+                            [l, w],
+                            margin,
+                            grid,
+                        )
+                    })
+                    .min_by_key(|&t| rank(t));
+                if let Some(t) = owner {
+                    let g = unclaimed.swap_remove(i);
+                    owned[t].extend(g);
+                    continue;
+                }
+                let other = (i + 1..unclaimed.len()).find(|&j| {
+                    let heading = principal_heading(unclaimed[i].iter().chain(&unclaimed[j]));
+                    one_object(&unclaimed[i], &unclaimed[j], heading, car, margin, grid)
+                });
+                match other {
+                    Some(j) => {
+                        let g = unclaimed.swap_remove(j);
+                        unclaimed[i].extend(g);
+                    }
+                    None => i += 1,
+                }
+            }
+        }
+        parts.extend(unclaimed.into_iter().map(|g| (g, None)));
         for (t, cells) in owned.into_iter().enumerate() {
             if !cells.is_empty() {
                 parts.push((cells, Some(t)));
@@ -746,4 +793,110 @@ pub(crate) fn track_size(
     let l = if l >= 0.75 * pl { l } else { pl };
     let w = if w >= 0.75 * pw { w } else { pw };
     [l.min(cfg.priors.max_length), w.min(cfg.priors.max_width)]
+}
+
+/// The heading (rad, from +x) of the principal axis of `cells`.
+fn principal_heading<'a>(cells: impl Iterator<Item = &'a [f64; 2]> + Clone) -> f64 {
+    let n = cells.clone().count().max(1) as f64;
+    let (mx, my) = cells
+        .clone()
+        .fold((0.0, 0.0), |(x, y), c| (x + c[0] / n, y + c[1] / n));
+    let (sxx, syy, sxy) = cells.fold((0.0, 0.0, 0.0), |(a, b, c), q| {
+        let (dx, dy) = (q[0] - mx, q[1] - my);
+        (a + dx * dx, b + dy * dy, c + dx * dy)
+    });
+    0.5 * (2.0 * sxy).atan2(sxx - syy)
+}
+
+/// `true` if the cells `a` and `b` are strips of one object: together they
+/// fit in a box of `size` (`[length, width]`, grown by `margin`) along
+/// `heading`; they lie apart along it, each spanning at least three
+/// quarters of `size`'s width; and fewer than half of the cells of `grid`
+/// in the gap between them (its boundary rows left out) are observed free.
+fn one_object(
+    a: &[[f64; 2]],
+    b: &[[f64; 2]],
+    heading: f64,
+    size: [f64; 2],
+    margin: f64,
+    grid: &CategoricalGrid,
+) -> bool {
+    let g = grid.geometry();
+    let (s, c) = heading.sin_cos();
+    let uv = |q: [f64; 2]| [c * q[0] + s * q[1], -s * q[0] + c * q[1]];
+    let range = |cells: &[[f64; 2]]| {
+        cells.iter().fold(
+            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            |(lo, hi), &q| {
+                let p = uv(q);
+                (
+                    [lo[0].min(p[0]), lo[1].min(p[1])],
+                    [hi[0].max(p[0]), hi[1].max(p[1])],
+                )
+            },
+        )
+    };
+    let ((alo, ahi), (blo, bhi)) = (range(a), range(b));
+    let lo = [alo[0].min(blo[0]), alo[1].min(blo[1])];
+    let hi = [ahi[0].max(bhi[0]), ahi[1].max(bhi[1])];
+    let r = g.resolution;
+    if hi[0] - lo[0] + r > size[0] + margin || hi[1] - lo[1] + r > size[1] + margin {
+        return false;
+    }
+    // Strips across one object: apart along its length, each spanning most
+    // (three quarters) of the box's width. A cyclist or a person is no such
+    // strip of a car, and neither is a car beside a cyclist.
+    let k = 0;
+    let width = |lo: [f64; 2], hi: [f64; 2]| hi[1] - lo[1] + r;
+    let in_a_row = ahi[k] < blo[k] || bhi[k] < alo[k];
+    if !in_a_row || 4.0 * width(alo, ahi) < 3.0 * size[1] || 4.0 * width(blo, bhi) < 3.0 * size[1] {
+        return false;
+    }
+    let mut gap_lo = lo;
+    let mut gap_hi = hi;
+    (gap_lo[k], gap_hi[k]) = if ahi[k] < blo[k] {
+        (ahi[k], blo[k])
+    } else {
+        (bhi[k], alo[k])
+    };
+    let half = 0.5 * r;
+    // Cells strictly inside the gap, the union's boundary rows left out
+    // (boundary cells are partly outside the object).
+    let inside = |p: [f64; 2]| {
+        (0..2).all(|j| {
+            let pad = if j == k { half } else { half + r };
+            p[j] > gap_lo[j] + pad && p[j] < gap_hi[j] - pad
+        })
+    };
+    let corners = [
+        [gap_lo[0], gap_lo[1]],
+        [gap_lo[0], gap_hi[1]],
+        [gap_hi[0], gap_lo[1]],
+        [gap_hi[0], gap_hi[1]],
+    ]
+    .map(|[u, v]| [c * u - s * v, s * u + c * v]);
+    let (mut xlo, mut xhi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for q in corners {
+        for j in 0..2 {
+            xlo[j] = xlo[j].min(q[j]);
+            xhi[j] = xhi[j].max(q[j]);
+        }
+    }
+    let (Some((c0, r0)), Some((c1, r1))) = (g.cell_of(xlo[0], xlo[1]), g.cell_of(xhi[0], xhi[1]))
+    else {
+        return false;
+    };
+    let (mut cells, mut free) = (0usize, 0usize);
+    for row in r0.min(r1)..=r0.max(r1) {
+        for col in c0.min(c1)..=c0.max(c1) {
+            let (x, y) = g.cell_center(col, row);
+            if inside(uv([x, y])) {
+                cells += 1;
+                free += usize::from(grid[(col, row)] == FocalSet::F);
+            }
+        }
+    }
+    // Two objects apart show free ground between them wherever the sensor
+    // sees it; strips of one roof leave most of the gap unobserved.
+    2 * free < cells
 }
