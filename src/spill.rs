@@ -6,10 +6,11 @@
 //!
 //! One file per frame, `NNNNNN.bin`, little endian: magic `CGSP`, version 1,
 //! the frame time (f64), the fused sources (u32 count, u32 each), the extent
-//! (4 × f64), the grid (kind u8: 0 categorical, 1 dense; geometry: origin x,
-//! origin y, resolution as f64, width, height as u64; categorical cells as
-//! runs of `(u8 focal-set bits, u32 length)` in raster order; dense cells as
-//! 16 × f32 each), then the evidence (u64 count; per cell i64 col, i64 row,
+//! (4 × f64), the grid (kind u8: 0 categorical as runs, 2 categorical as
+//! bytes, 1 dense; geometry: origin x, origin y, resolution as f64, width,
+//! height as u64; categorical cells as runs of `(u8 focal-set bits, u32
+//! length)` in raster order, or one byte per cell when that is smaller;
+//! dense cells as 16 × f32 each), then the evidence (u64 count; per cell i64 col, i64 row,
 //! u32 sources, u32 hits). Every value is written bit for bit.
 
 use std::io::{BufReader, BufWriter, Read, Write};
@@ -126,17 +127,27 @@ pub fn encode(
     }
     match &fused.grid {
         ObservationGrid::Categorical(g) => {
-            w.write_all(&[0])?;
-            put_geometry(w, g.geometry())?;
-            let mut out = Vec::new();
-            for run in g.cells().chunk_by(|a, b| a == b) {
-                // runs longer than u32 are split
-                for part in run.chunks(u32::MAX as usize) {
-                    out.push(part[0].bits());
-                    out.extend_from_slice(&(part.len() as u32).to_le_bytes());
+            let bytes = FocalSet::as_bytes(g.cells());
+            // Runs cost 5 bytes; ray patterns make them short, and then the
+            // raw bytes (one per cell, written as they lie) are smaller.
+            let runs = 1 + bytes.windows(2).filter(|p| p[0] != p[1]).count();
+            if runs.saturating_mul(5) < bytes.len() {
+                w.write_all(&[0])?;
+                put_geometry(w, g.geometry())?;
+                let mut out = Vec::with_capacity(runs * 5);
+                for run in bytes.chunk_by(|a, b| a == b) {
+                    // runs longer than u32 are split
+                    for part in run.chunks(u32::MAX as usize) {
+                        out.push(part[0]);
+                        out.extend_from_slice(&(part.len() as u32).to_le_bytes());
+                    }
                 }
+                w.write_all(&out)?;
+            } else {
+                w.write_all(&[2])?;
+                put_geometry(w, g.geometry())?;
+                w.write_all(bytes)?;
             }
-            w.write_all(&out)?;
         }
         ObservationGrid::Dense(g) => {
             w.write_all(&[1])?;
@@ -245,6 +256,16 @@ pub fn decode(r: &mut impl Read) -> std::io::Result<(FusedObservation, Vec<CellE
                 .collect();
             ObservationGrid::Dense(MassGrid::from_vec(g, v).ok_or_else(|| bad("cell count"))?)
         }
+        2 => {
+            let mut bytes = vec![0u8; cells];
+            r.read_exact(&mut bytes)?;
+            let v = FocalSet::try_from_bytes(&bytes)
+                .map_err(|e| bad(format!("a cell: {e}")))?
+                .to_vec();
+            ObservationGrid::Categorical(
+                CategoricalGrid::from_vec(g, v).ok_or_else(|| bad("cell count"))?,
+            )
+        }
         k => return Err(bad(format!("unknown grid kind {k}"))),
     };
     let n = get_u64(r)? as usize;
@@ -300,9 +321,10 @@ mod tests {
     fn frame() -> impl Strategy<Value = (FusedObservation, Vec<CellEvidence>)> {
         let grid = (geometry(), any::<bool>(), any::<u64>()).prop_map(|(g, dense, seed)| {
             let n = g.width * g.height;
-            // runs of a few sets, as real grids have
+            // runs of 1 to 9 cells: written as runs, or as bytes when shorter
+            let run = 1 + seed % 9;
             let set = |i: usize| {
-                let h = (i as u64 / 7).wrapping_mul(seed | 1).rotate_left(17);
+                let h = (i as u64 / run).wrapping_mul(seed | 1).rotate_left(17);
                 FocalSet::from_bits_retain((h % 16) as u8)
             };
             if dense {
@@ -382,6 +404,35 @@ mod tests {
             let keep = ((buf.len() - 1) as f64 * cut) as usize;
             prop_assert!(decode(&mut &buf[..keep]).is_err());
         }
+    }
+
+    #[test]
+    fn short_runs_are_written_as_bytes_long_ones_as_runs() {
+        let g = GridGeometry::new(0.0, 0.0, 0.2, 50, 4).unwrap();
+        let kind = |cells: Vec<FocalSet>| {
+            let fused = FusedObservation {
+                time: 0.0,
+                sources: vec![],
+                extent: Extent {
+                    min_x: 0.0,
+                    min_y: 0.0,
+                    max_x: 10.0,
+                    max_y: 0.8,
+                },
+                grid: ObservationGrid::Categorical(CategoricalGrid::from_vec(g, cells).unwrap()),
+            };
+            let mut bytes = Vec::new();
+            encode(&mut bytes, &fused, &[]).unwrap();
+            let back = decode(&mut bytes.as_slice()).unwrap().0;
+            assert_eq!(back.grid, fused.grid);
+            // magic, version, time, source count, extent: the kind follows
+            bytes[4 + 4 + 8 + 4 + 32]
+        };
+        let alternating = (0..200)
+            .map(|i| FocalSet::from_bits_retain((i % 2) as u8 + 1))
+            .collect();
+        assert_eq!(kind(alternating), 2);
+        assert_eq!(kind(vec![FocalSet::F; 200]), 0);
     }
 
     #[test]

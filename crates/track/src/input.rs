@@ -105,17 +105,14 @@ pub fn collect_evidence<'g>(
     for (source, grid) in grids {
         let bit = 1u32 << source.min(31);
         let g = grid.geometry();
-        for (row, values) in grid.rows().enumerate() {
-            for (col, s) in values.iter().enumerate() {
-                if !s.is_empty() && FocalSet::O.contains(*s) {
-                    all.push(CellEvidence {
-                        cell: lattice_cell(g, col, row),
-                        sources: bit,
-                        hits: 1,
-                    });
-                }
-            }
-        }
+        // Occupied: a non-empty subset of O = {I, S, D}, i.e. without F.
+        let f = FocalSet::F.bits();
+        let occupied = crate::measure::cells_where(grid, |b| b != 0 && b & f == 0);
+        all.extend(occupied.into_iter().map(|(col, row)| CellEvidence {
+            cell: lattice_cell(g, col, row),
+            sources: bit,
+            hits: 1,
+        }));
     }
     all.sort_unstable_by_key(|e| e.cell);
     let mut out: Vec<CellEvidence> = Vec::with_capacity(all.len());

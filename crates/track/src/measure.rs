@@ -250,7 +250,10 @@ pub(crate) fn ambiguous_cells(grid: &CategoricalGrid) -> Vec<[f64; 2]> {
 /// grid is scanned 64 cells at a time with a branch-free test, so the
 /// frame-sized grids (millions of cells, few of them occupied) are skipped
 /// at memory speed; only blocks with a hit are scanned cell by cell.
-fn cells_where(grid: &CategoricalGrid, hit: impl Fn(u8) -> bool + Copy) -> Vec<(usize, usize)> {
+pub(crate) fn cells_where(
+    grid: &CategoricalGrid,
+    hit: impl Fn(u8) -> bool + Copy,
+) -> Vec<(usize, usize)> {
     const BLOCK: usize = 64;
     let mut cells = Vec::new();
     for (row, values) in grid.rows().enumerate() {
