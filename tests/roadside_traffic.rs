@@ -3,26 +3,19 @@
 //! again on the corrected map, so the final grids no longer hold the lanes'
 //! false static cells.
 
-use std::path::Path;
+mod common;
 
-use cogrid::sim::{Scenario, Simulator};
-use cogrid::{Pipeline, PipelineConfig, Report, SimFrames, Truth, TruthBoxes};
+use cogrid::sim::Simulator;
+use cogrid::{Pipeline, Report, SimFrames, Truth, TruthBoxes};
 
 fn run(traffic_min_frames: usize) -> Report {
-    let file =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/sim/scenarios/roadside_only.toml");
-    let mut sc = Scenario::from_toml_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    let mut sc = common::scenario("roadside_only.toml");
     sc.duration_s = 20.0;
     sc.sensing.azimuth_steps = Some(900);
     let sim = Simulator::new(&sc).unwrap();
     let truth = Truth::from_sim(&sim, TruthBoxes::Keyframes).unwrap();
-    let mut config = PipelineConfig {
-        compare_filters: false,
-        ..PipelineConfig::default()
-    };
+    let mut config = common::quiet_config();
     config.track.traffic_min_frames = traffic_min_frames;
-    config.output.frames = vec![];
-    config.output.contact_sheet_every = 0;
     let out = tempfile::tempdir().unwrap();
     Pipeline::new(config)
         .unwrap()

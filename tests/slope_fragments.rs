@@ -4,19 +4,14 @@
 //! (`adopt_fragments`); without that the strips were three tracks, two of
 //! them false positives.
 
-use std::path::Path;
+mod common;
 
-use cogrid::sim::{Scenario, Simulator};
-use cogrid::{Pipeline, PipelineConfig, SimFrames, Truth, TruthBoxes};
+use cogrid::sim::Simulator;
+use cogrid::{Pipeline, SimFrames, Truth, TruthBoxes};
 
 fn track_fp(sim: &Simulator, truth: &Truth<'_>, adopt_fragments: bool) -> usize {
-    let mut config = PipelineConfig {
-        compare_filters: false,
-        ..PipelineConfig::default()
-    };
+    let mut config = common::quiet_config();
     config.track.adopt_fragments = adopt_fragments;
-    config.output.frames = vec![];
-    config.output.contact_sheet_every = 0;
     let out = tempfile::tempdir().unwrap();
     let report = Pipeline::new(config)
         .unwrap()
@@ -28,8 +23,7 @@ fn track_fp(sim: &Simulator, truth: &Truth<'_>, adopt_fragments: bool) -> usize 
 
 #[test]
 fn a_parked_car_seen_as_roof_strips_is_one_track() {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/sim/scenarios/slope.toml");
-    let mut sc = Scenario::from_toml_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    let mut sc = common::scenario("slope.toml");
     // Shortened: the car leaves at 3 s instead of 18 s, so that 10 s show
     // its place free long enough (t_f) for the map to learn it passable.
     sc.duration_s = 10.0;

@@ -24,3 +24,27 @@ pub fn data(sub: &str) -> Option<PathBuf> {
         None
     }
 }
+
+/// A scenario of `crates/sim/scenarios/` by file name.
+#[allow(dead_code)] // not every test binary uses it
+pub fn scenario(file: &str) -> cogrid::sim::Scenario {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("crates/sim/scenarios")
+        .join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    cogrid::sim::Scenario::from_toml_str(&text)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The default configuration with one filter mode and no pictures: what the
+/// scenario tests run.
+#[allow(dead_code)] // not every test binary uses it
+pub fn quiet_config() -> cogrid::PipelineConfig {
+    let mut config = cogrid::PipelineConfig {
+        compare_filters: false,
+        ..cogrid::PipelineConfig::default()
+    };
+    config.output.frames = vec![];
+    config.output.contact_sheet_every = 0;
+    config
+}
