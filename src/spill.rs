@@ -130,17 +130,21 @@ pub fn encode(
             let bytes = FocalSet::as_bytes(g.cells());
             // Runs cost 5 bytes; ray patterns make them short, and then the
             // raw bytes (one per cell, written as they lie) are smaller.
-            let runs = 1 + bytes.windows(2).filter(|p| p[0] != p[1]).count();
+            let runs = 1 + transitions(bytes);
             if runs.saturating_mul(5) < bytes.len() {
                 w.write_all(&[0])?;
                 put_geometry(w, g.geometry())?;
                 let mut out = Vec::with_capacity(runs * 5);
-                for run in bytes.chunk_by(|a, b| a == b) {
+                let mut start = 0;
+                while start < bytes.len() {
+                    let len = run_length(&bytes[start..]);
                     // runs longer than u32 are split
-                    for part in run.chunks(u32::MAX as usize) {
-                        out.push(part[0]);
-                        out.extend_from_slice(&(part.len() as u32).to_le_bytes());
+                    for part in (0..len).step_by(u32::MAX as usize) {
+                        out.push(bytes[start]);
+                        let n = (len - part).min(u32::MAX as usize);
+                        out.extend_from_slice(&(n as u32).to_le_bytes());
                     }
+                    start += len;
                 }
                 w.write_all(&out)?;
             } else {
@@ -208,6 +212,35 @@ fn get_geometry(r: &mut impl Read) -> std::io::Result<GridGeometry> {
 }
 
 /// Reads one frame written by [`encode`].
+/// How many neighbours differ in `bytes` (the runs less one), counted in
+/// blocks of 255 with byte sums so that the loop vectorises.
+fn transitions(bytes: &[u8]) -> usize {
+    if bytes.len() < 2 {
+        return 0;
+    }
+    let (a, b) = (&bytes[..bytes.len() - 1], &bytes[1..]);
+    a.chunks(255)
+        .zip(b.chunks(255))
+        .map(|(x, y)| x.iter().zip(y).fold(0u8, |n, (p, q)| n + u8::from(p != q)) as usize)
+        .sum()
+}
+
+/// The length of the run that starts `bytes` (≥ 1 for a non-empty slice),
+/// compared eight bytes at a time.
+fn run_length(bytes: &[u8]) -> usize {
+    let v = bytes[0];
+    let word = u64::from_ne_bytes([v; 8]);
+    let mut i = 0;
+    while let Some(chunk) = bytes.get(i..i + 8) {
+        let diff = u64::from_le_bytes(chunk.try_into().expect("8 bytes")) ^ word;
+        if diff != 0 {
+            return i + (diff.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    i + bytes[i..].iter().take_while(|&&b| b == v).count()
+}
+
 pub fn decode(r: &mut impl Read) -> std::io::Result<(FusedObservation, Vec<CellEvidence>)> {
     if &take::<4>(r)? != MAGIC || get_u32(r)? != VERSION {
         return Err(bad("not a cogrid spill file of version 1"));
@@ -403,6 +436,21 @@ mod tests {
             encode(&mut buf, &fused, &evidence).unwrap();
             let keep = ((buf.len() - 1) as f64 * cut) as usize;
             prop_assert!(decode(&mut &buf[..keep]).is_err());
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn run_scans_match_the_plain_ones(
+            bytes in prop::collection::vec(prop_oneof![4 => Just(9u8), 1 => 0u8..16], 0..300),
+        ) {
+            let plain = bytes.windows(2).filter(|p| p[0] != p[1]).count();
+            prop_assert_eq!(transitions(&bytes), plain);
+            let mut start = 0;
+            for run in bytes.chunk_by(|a, b| a == b) {
+                prop_assert_eq!(run_length(&bytes[start..]), run.len());
+                start += run.len();
+            }
         }
     }
 
