@@ -460,26 +460,11 @@ impl Dbscan {
     pub fn cluster_where<T>(
         &self,
         raster: &Raster<T>,
-        mut select: impl FnMut(&T) -> bool,
+        select: impl FnMut(&T) -> bool,
     ) -> Result<Clustering, EvalError> {
         self.validate()?;
         self.check_lattice(raster.geometry())?;
-        // 64 cells at a time with a branch-free test first: final grids are
-        // millions of cells with few selected, and most blocks have none.
-        const BLOCK: usize = 64;
-        let mut cells = Vec::new();
-        for (row, values) in raster.rows().enumerate() {
-            for (k, block) in values.chunks(BLOCK).enumerate() {
-                if !block.iter().fold(false, |any, v| any | select(v)) {
-                    continue;
-                }
-                for (i, v) in block.iter().enumerate() {
-                    if select(v) {
-                        cells.push((k * BLOCK + i, row));
-                    }
-                }
-            }
-        }
+        let cells = raster.cells_where(select);
         self.run(*raster.geometry(), &cells)
     }
 

@@ -125,6 +125,38 @@ impl<T> Raster<T> {
         }
     }
 
+    /// The `(col, row)` of the cells `select` picks, row-major.
+    ///
+    /// Rows are scanned 64 cells at a time with a branch-free test first,
+    /// so the frame-sized grids of the pipeline (millions of cells, few of
+    /// them picked) go at memory speed; only blocks with a pick are scanned
+    /// cell by cell.
+    ///
+    /// ```
+    /// use cogrid_grid::{GridGeometry, Raster};
+    /// let mut r = Raster::filled(GridGeometry::new(0.0, 0.0, 1.0, 100, 2).unwrap(), 0u8);
+    /// r[(70, 1)] = 5;
+    /// r[(3, 0)] = 7;
+    /// assert_eq!(r.cells_where(|&v| v > 0), vec![(3, 0), (70, 1)]);
+    /// ```
+    pub fn cells_where(&self, mut select: impl FnMut(&T) -> bool) -> Vec<(usize, usize)> {
+        const BLOCK: usize = 64;
+        let mut cells = Vec::new();
+        for (row, values) in self.rows().enumerate() {
+            for (k, block) in values.chunks(BLOCK).enumerate() {
+                if !block.iter().fold(false, |any, v| any | select(v)) {
+                    continue;
+                }
+                for (i, v) in block.iter().enumerate() {
+                    if select(v) {
+                        cells.push((k * BLOCK + i, row));
+                    }
+                }
+            }
+        }
+        cells
+    }
+
     /// Consumes the raster into its cells.
     pub fn into_vec(self) -> Vec<T> {
         self.cells

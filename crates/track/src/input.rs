@@ -106,8 +106,7 @@ pub fn collect_evidence<'g>(
         let bit = 1u32 << source.min(31);
         let g = grid.geometry();
         // Occupied: a non-empty subset of O = {I, S, D}, i.e. without F.
-        let f = FocalSet::F.bits();
-        let occupied = crate::measure::cells_where(grid, |b| b != 0 && b & f == 0);
+        let occupied = grid.cells_where(|&s| !s.is_empty() && !s.contains(FocalSet::F));
         all.extend(occupied.into_iter().map(|(col, row)| CellEvidence {
             cell: lattice_cell(g, col, row),
             sources: bit,

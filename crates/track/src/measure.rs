@@ -226,8 +226,7 @@ pub(crate) fn touching(cells: &[[f64; 2]], grid: &CategoricalGrid) -> f64 {
 
 /// The D cells of `grid` as `(col, row)`, row-major.
 pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
-    let d = FocalSet::D.bits();
-    cells_where(grid, |b| b == d)
+    grid.cells_where(|&s| s == FocalSet::D)
 }
 
 /// Centres of the occupied cells whose decision leaves "dynamic" open without
@@ -236,40 +235,14 @@ pub(crate) fn dynamic_cells(grid: &CategoricalGrid) -> Vec<(usize, usize)> {
 pub(crate) fn ambiguous_cells(grid: &CategoricalGrid) -> Vec<[f64; 2]> {
     let g = grid.geometry();
     // D with I or S or both, without F: exactly {I,D}, {S,D} and {I,S,D}.
-    let (f, d) = (FocalSet::F.bits(), FocalSet::D.bits());
-    cells_where(grid, |b| b & (f | d) == d && b != d)
+    let fd = FocalSet::F | FocalSet::D;
+    grid.cells_where(|&s| s & fd == FocalSet::D && s != FocalSet::D)
         .into_iter()
         .map(|(col, row)| {
             let (x, y) = g.cell_center(col, row);
             [x, y]
         })
         .collect()
-}
-
-/// The `(col, row)` of the cells whose byte satisfies `hit`, row-major. The
-/// grid is scanned 64 cells at a time with a branch-free test, so the
-/// frame-sized grids (millions of cells, few of them occupied) are skipped
-/// at memory speed; only blocks with a hit are scanned cell by cell.
-pub(crate) fn cells_where(
-    grid: &CategoricalGrid,
-    hit: impl Fn(u8) -> bool + Copy,
-) -> Vec<(usize, usize)> {
-    const BLOCK: usize = 64;
-    let mut cells = Vec::new();
-    for (row, values) in grid.rows().enumerate() {
-        let bytes = FocalSet::as_bytes(values);
-        for (k, block) in bytes.chunks(BLOCK).enumerate() {
-            if !block.iter().fold(false, |any, &b| any | hit(b)) {
-                continue;
-            }
-            for (i, &b) in block.iter().enumerate() {
-                if hit(b) {
-                    cells.push((k * BLOCK + i, row));
-                }
-            }
-        }
-    }
-    cells
 }
 
 /// Clusters of `cells` (DBSCAN), as lists of indices into `cells`; noise is dropped.

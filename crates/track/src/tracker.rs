@@ -491,11 +491,11 @@ impl Tracker {
             }
         }
         // Fragments of one object: a group no track reached joins the cells a
-        // confirmed track claimed, or another such group, when together they
-        // fit in one box (the track's, or a car's) and the grid saw most of
-        // the gap between them not free (`one_object`). A car seen by sparse beams comes as strips with
-        // unobserved roof between them; two objects a car's length apart
-        // show free ground between them wherever the sensor sees it.
+        // confirmed track claimed, or another such group, when they are
+        // strips of one box (the track's, or a car's) with the gap between
+        // them mostly not seen free (`one_object`). A car seen by sparse
+        // beams comes as strips with unobserved roof between them; two
+        // objects apart show free ground between them where the sensor sees it.
         if self.cfg.adopt_fragments {
             let car = self.cfg.priors.vehicle;
             let mut i = 0;
@@ -503,15 +503,9 @@ impl Tracker {
                 let owner = (0..preds.len())
                     .filter(|&t| self.live[t].confirmed && !owned[t].is_empty())
                     .filter(|&t| {
-                        let [l, w] = [preds[t].length, preds[t].width];
-                        one_object(
-                            &owned[t],
-                            &unclaimed[i],
-                            preds[t].heading,
-                            [l, w],
-                            margin,
-                            grid,
-                        )
+                        let p = &preds[t];
+                        let size = [p.length, p.width];
+                        one_object(&owned[t], &unclaimed[i], p.heading, size, margin, grid)
                     })
                     .min_by_key(|&t| rank(t));
                 if let Some(t) = owner {
