@@ -251,12 +251,9 @@ impl Layout {
     pub(crate) fn has_time(&self) -> bool {
         self.time.is_some()
     }
-}
 
-#[cfg(test)]
-impl Layout {
-    /// The per-point decoding [`Layout::decode`] replaced, kept as its reference.
-    pub(crate) fn decode_per_point(&self, data: &[u8], stamp_s: f64) -> (crate::PointCloud, usize) {
+    /// An empty cloud with room for the message's points in the fields it carries.
+    pub(crate) fn empty_cloud(&self) -> crate::PointCloud {
         let n = self.width * self.height;
         let mut c = crate::PointCloud::default();
         c.xyz.reserve(n);
@@ -267,6 +264,15 @@ impl Layout {
         if self.time.is_some() {
             c.time.reserve(n);
         }
+        c
+    }
+}
+
+#[cfg(test)]
+impl Layout {
+    /// The per-point decoding [`Layout::decode`] replaced, kept as its reference.
+    pub(crate) fn decode_per_point(&self, data: &[u8], stamp_s: f64) -> (crate::PointCloud, usize) {
+        let mut c = self.empty_cloud();
         let fast = !self.big && self.xyz.iter().all(|f| f.kind == Kind::F32);
         let mut dropped = 0;
         for r in 0..self.height {

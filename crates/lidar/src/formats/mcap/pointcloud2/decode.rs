@@ -106,16 +106,8 @@ impl Layout {
     /// returns the cloud and the number of points dropped. `stamp_s` is the
     /// message stamp (s), for absolute per-point times.
     pub(crate) fn decode(&self, data: &[u8], stamp_s: f64) -> (PointCloud, usize) {
-        let (n, step, big) = (self.width * self.height, self.point_step.max(1), self.big);
-        let mut c = PointCloud::default();
-        c.xyz.reserve(n);
-        c.intensity.reserve(n);
-        if self.ring.is_some() {
-            c.ring.reserve(n);
-        }
-        if self.time.is_some() {
-            c.time.reserve(n);
-        }
+        let (step, big) = (self.point_step.max(1), self.big);
+        let mut c = self.empty_cloud();
         for b in self.blocks(data, step) {
             positions(self, b, step, &mut c.xyz);
             if let Some(f) = self.intensity {
