@@ -45,8 +45,30 @@ fn times_from(dts: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Tolerances of the circle test: position (m), velocity (m/s), turn rate (rad/s).
-const CT_TOL: [f64; 3] = [5e-2, 0.3, 2e-2];
+/// Time span (s) without a measurement that touches step `k`: for a gap, the
+/// time between the measurements around it (or to the last step); for a
+/// measurement, the wider of its two neighbouring intervals.
+fn gap_span(times: &[f64], gap: &[bool], k: usize) -> f64 {
+    let n = times.len();
+    let measured = |j: usize| j == 0 || !gap[j];
+    let prev = |k: usize| (0..=k).rev().find(|&j| measured(j)).unwrap_or(0);
+    let next = |k: usize| (k..n).find(|&j| measured(j)).unwrap_or(n - 1);
+    if !measured(k) {
+        times[next(k)] - times[prev(k)]
+    } else {
+        let l = if k > 0 {
+            times[k] - times[prev(k - 1)]
+        } else {
+            0.0
+        };
+        let r = if k + 1 < n {
+            times[next(k + 1)] - times[k]
+        } else {
+            0.0
+        };
+        l.max(r)
+    }
+}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
@@ -85,8 +107,20 @@ proptest! {
 
     /// A noiseless circle: the extended smoother is not iterated; it keeps the
     /// linearisation error of the forward pass, which starts straight (ω = 0)
-    /// and may open with gaps. Tolerances [`CT_TOL`]; measured worst over 300
-    /// cases ≈ 2.3 cm, 0.12 m/s, 5e-3 rad/s (10 Hz, up to 0.5 rad/s, 15 m/s).
+    /// and may open with gaps. So the bounds depend on where the step lies:
+    /// - at a measurement (σ = 1e-4 m) the position is within 1 mm;
+    /// - inside a gap of span T the position is within 0.1·a·T² + 1 mm, where
+    ///   a = v·|ω| is the lateral acceleration: better than the chord between
+    ///   the measurements around the gap, which sags by a·T²/8;
+    /// - the velocity is within 0.04 m/s + 0.25·a·T (T: the longest span
+    ///   without a measurement touching the step), the turn rate within 0.05 rad/s.
+    ///
+    /// Measured (a sweep of 3 × 100,000 random circles, 10 Hz, 1–15 m/s, up to
+    /// 0.5 rad/s, 20–120 steps, a fifth or two fifths of the steps gaps): 1.5e-4 m
+    /// at measurements, 0.049·a·T² in gaps; velocity 0.018 m/s away from gaps and
+    /// 0.02 + 0.13·a·T near them; turn rate 0.033 rad/s. (A single 5 cm bound
+    /// held for 99.8 % of the circles, but not for a car at 15 m/s turning
+    /// at 0.45 rad/s across a gap at its first steps.)
     #[test]
     fn ct_smoother_follows_a_circle(
         cx in -50.0..50.0f64, cy in -50.0..50.0f64, speed in 1.0..15.0f64, omega in -0.5..0.5f64,
@@ -107,14 +141,19 @@ proptest! {
         let st = steps(&times, &gaps, |t| state(t).0, 1e-8);
         let model = ConstantTurn { accel_sigma: 0.1, yaw_accel_sigma: 0.05 };
         let out = smooth(&model, &st, state(0.0).1, 1.0).unwrap();
-        let mut worst = [0.0f64; 3];
-        for (s, &t) in out.iter().zip(&times) {
+        let a = speed * omega.abs();
+        for (k, (s, &t)) in out.iter().zip(&times).enumerate() {
             let (p, v) = state(t);
-            worst[0] = worst[0].max((s.position[0] - p[0]).hypot(s.position[1] - p[1]));
-            worst[1] = worst[1].max((s.velocity[0] - v[0]).hypot(s.velocity[1] - v[1]));
-            worst[2] = worst[2].max((s.yaw_rate - omega).abs());
+            let span = gap_span(&times, &gaps[..n], k);
+            let in_gap = k > 0 && gaps[k];
+            let ep = (s.position[0] - p[0]).hypot(s.position[1] - p[1]);
+            let ev = (s.velocity[0] - v[0]).hypot(s.velocity[1] - v[1]);
+            let tol_p = if in_gap { 0.1 * a * span * span + 1e-3 } else { 1e-3 };
+            prop_assert!(ep < tol_p, "step {}: position off by {} m (bound {}, span {} s)", k, ep, tol_p, span);
+            let tol_v = 0.04 + 0.25 * a * span;
+            prop_assert!(ev < tol_v, "step {}: velocity off by {} m/s (bound {})", k, ev, tol_v);
+            prop_assert!((s.yaw_rate - omega).abs() < 0.05, "step {}: turn rate {} vs {}", k, s.yaw_rate, omega);
         }
-        prop_assert!(worst[0] < CT_TOL[0] && worst[1] < CT_TOL[1] && worst[2] < CT_TOL[2], "{:?}", worst);
     }
 
     #[test]
