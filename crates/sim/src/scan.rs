@@ -153,14 +153,7 @@ impl ScanJob<'_> {
         let nb = self.beams.elev.len();
         let cols = (c * CHUNK)..((c + 1) * CHUNK).min(steps);
         let cap = cols.len() * nb;
-        let mut out = PointCloud {
-            xyz: Vec::with_capacity(cap),
-            intensity: Vec::with_capacity(cap),
-            ring: Vec::with_capacity(cap),
-            label: Vec::with_capacity(cap),
-            instance: Vec::with_capacity(cap),
-            ..Default::default()
-        };
+        let mut out = with_capacity(cap);
         let sigma = self.noise.range_sigma_m as f32;
         let dropout = self.noise.dropout as f32;
         for j in cols {
@@ -205,11 +198,27 @@ impl ScanJob<'_> {
     }
 }
 
-/// Appends `b` to `a` (all fields filled by [`ScanJob::run_chunk`]).
-pub(crate) fn append(a: &mut PointCloud, b: PointCloud) {
-    a.xyz.extend(b.xyz);
-    a.intensity.extend(b.intensity);
-    a.ring.extend(b.ring);
-    a.label.extend(b.label);
-    a.instance.extend(b.instance);
+/// An empty cloud with room for `n` points in the fields [`ScanJob::run_chunk`] fills.
+fn with_capacity(n: usize) -> PointCloud {
+    PointCloud {
+        xyz: Vec::with_capacity(n),
+        intensity: Vec::with_capacity(n),
+        ring: Vec::with_capacity(n),
+        label: Vec::with_capacity(n),
+        instance: Vec::with_capacity(n),
+        ..Default::default()
+    }
+}
+
+/// The chunks of one scan (from [`ScanJob::run_chunk`]), joined in order.
+pub(crate) fn concat(parts: Vec<PointCloud>) -> PointCloud {
+    let mut a = with_capacity(parts.iter().map(PointCloud::len).sum());
+    for b in parts {
+        a.xyz.extend(b.xyz);
+        a.intensity.extend(b.intensity);
+        a.ring.extend(b.ring);
+        a.label.extend(b.label);
+        a.instance.extend(b.instance);
+    }
+    a
 }

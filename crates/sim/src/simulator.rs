@@ -12,7 +12,7 @@ use cogrid_lidar::{PointCloud, SensorModel};
 
 use crate::caster::ColumnCaster;
 use crate::reference::ParryScene;
-use crate::scan::{append, Beams, Caster, ScanJob};
+use crate::scan::{concat, Beams, Caster, ScanJob};
 use crate::scenario::{Backend, Scenario};
 use crate::seed::{self, Stream};
 use crate::truth::{FrameTruth, StaticObject, TruthBox};
@@ -415,10 +415,15 @@ impl Simulator {
             .par_iter()
             .map(|&(s, c)| jobs[s].run_chunk(c))
             .collect();
-        let mut clouds: Vec<PointCloud> = vec![PointCloud::default(); self.sources.len()];
-        for (&(s, _), part) in tasks.iter().zip(parts) {
-            append(&mut clouds[s], part);
+        // Tasks run source by source, chunk by chunk: split the parts per source
+        // and join each source's chunks into one exactly sized cloud (growing by
+        // doubling copied and page-faulted the points twice), sources in parallel.
+        let mut per_source: Vec<Vec<PointCloud>> = Vec::with_capacity(jobs.len());
+        let mut parts = parts.into_iter();
+        for j in &jobs {
+            per_source.push(parts.by_ref().take(j.chunks()).collect());
         }
+        let clouds: Vec<PointCloud> = per_source.into_par_iter().map(concat).collect();
         let mut truth = self.truth(k);
         truth.returns = FrameTruth::count_returns(clouds.iter().map(|c| &c.instance[..]));
         let scans = clouds
