@@ -19,11 +19,20 @@ const MIXED: u8 = 255;
 pub(crate) struct GroundMap {
     ground: Ground,
     areas: Vec<Area>,
+    /// Per area: `[min_y, max_y, max_x + margin]`, outside which its polygon
+    /// test is false (see [`GroundMap::exact`]).
+    reject: Vec<[f64; 3]>,
     origin: [f64; 2],
     res: f64,
     w: usize,
     h: usize,
     cells: Vec<u8>,
+}
+
+/// `[min_y, max_y, max_x + margin]` of a polygon (see [`GroundMap::exact`]).
+fn reject_bounds(poly: &[[f64; 2]]) -> [f64; 3] {
+    let [x0, y0, x1, y1] = polygon::points_bounds(poly);
+    [y0, y1, x1 + 1e-6 * (1.0 + x0.abs() + x1.abs())]
 }
 
 fn code(kind: Option<AreaKind>) -> u8 {
@@ -51,6 +60,7 @@ impl GroundMap {
         let mut m = GroundMap {
             ground,
             areas: areas.to_vec(),
+            reject: areas.iter().map(|a| reject_bounds(&a.polygon)).collect(),
             origin,
             res,
             w,
@@ -92,12 +102,20 @@ impl GroundMap {
     }
 
     /// The area kind at `(x, y)` by point-in-polygon (later areas win).
+    ///
+    /// Areas whose polygon test is false for sure are skipped: below its
+    /// lowest vertex or at or above its highest one no edge straddles `y`; right
+    /// of every vertex (with a margin far above the rounding of the crossing's
+    /// x) no crossing lies right of `x`.
     pub(crate) fn exact(&self, x: f64, y: f64) -> Option<AreaKind> {
         self.areas
             .iter()
+            .zip(&self.reject)
             .rev()
-            .find(|a| polygon::contains(&a.polygon, x, y))
-            .map(|a| a.kind)
+            .find(|(a, &[y0, y1, x1])| {
+                !(y < y0 || y >= y1 || x > x1) && polygon::contains(&a.polygon, x, y)
+            })
+            .map(|(a, _)| a.kind)
     }
 
     /// The area kind at `(x, y)`, fast.
@@ -161,6 +179,26 @@ mod tests {
         fn fast_lookup_is_exact(x in -60.0f64..60.0, y in -10.0f64..10.0) {
             let m = map();
             prop_assert_eq!(m.kind_at(x, y), m.exact(x, y));
+        }
+
+        /// Skipping areas by their bounds changes no answer, on and near the
+        /// vertices' coordinates too.
+        #[test]
+        fn bounds_skip_changes_nothing(x in -60.0f64..60.0, y in -10.0f64..10.0, snap in 0usize..4) {
+            let m = map();
+            let (x, y) = match snap {
+                1 => (x, 8.0),
+                2 => (50.0, y),
+                3 => (50.0 + 1e-9, 5.0),
+                _ => (x, y),
+            };
+            let plain = m
+                .areas
+                .iter()
+                .rev()
+                .find(|a| polygon::contains(&a.polygon, x, y))
+                .map(|a| a.kind);
+            prop_assert_eq!(m.exact(x, y), plain);
         }
     }
 
