@@ -71,7 +71,6 @@ pub(crate) enum Caster<'a> {
         frame: ParryScene,
         static_len: u32,
         origin: Vec3,
-        rot: glam::Mat3,
         max: f32,
         slope: (f32, f32),
         exclude: u16,
@@ -79,16 +78,17 @@ pub(crate) enum Caster<'a> {
 }
 
 impl Caster<'_> {
+    /// Casts the ray of column `col`, elevation `elev`, world direction `d_world`
+    /// (the sensor → world rotation of the scan times the sensor-frame direction).
     #[inline]
-    fn cast(&self, col: usize, elev: f32, d_sensor: Vec3) -> Option<(f32, Hit)> {
+    fn cast(&self, col: usize, elev: f32, d_world: Vec3) -> Option<(f32, Hit)> {
         match self {
-            Caster::Fast(c) => c.cast(col, elev, c.world_dir(d_sensor)),
+            Caster::Fast(c) => c.cast(col, elev, d_world),
             Caster::Parry {
                 statics,
                 frame,
                 static_len,
                 origin,
-                rot,
                 max,
                 slope,
                 exclude,
@@ -97,7 +97,7 @@ impl Caster<'_> {
                 frame,
                 *static_len,
                 *origin,
-                *rot * d_sensor,
+                d_world,
                 *max,
                 *slope,
                 *exclude,
@@ -107,7 +107,7 @@ impl Caster<'_> {
 }
 
 /// Typical reflectivity of a SemanticKITTI class, for intensities in [0, 1].
-fn reflectivity(label: u16) -> f32 {
+const fn reflectivity(label: u16) -> f32 {
     match label {
         40 => 0.15,
         48 => 0.30,
@@ -123,6 +123,26 @@ fn reflectivity(label: u16) -> f32 {
     }
 }
 
+/// [`reflectivity`] of the labels below 256, as a table: one load instead of
+/// a branchy match per point.
+const REFLECTIVITY: [f32; 256] = {
+    let mut t = [0.0; 256];
+    let mut i = 0;
+    while i < 256 {
+        t[i] = reflectivity(i as u16);
+        i += 1;
+    }
+    t
+};
+
+#[inline]
+fn reflectivity_fast(label: u16) -> f32 {
+    match REFLECTIVITY.get(label as usize) {
+        Some(&r) => r,
+        None => reflectivity(label),
+    }
+}
+
 /// Everything a chunk of a scan needs.
 pub(crate) struct ScanJob<'a> {
     pub beams: &'a Beams,
@@ -131,7 +151,7 @@ pub(crate) struct ScanJob<'a> {
     pub ground: &'a GroundMap,
     /// Sensor origin in the world (f64, for ground labels).
     pub origin: [f64; 3],
-    /// Sensor → world rotation (for ground labels).
+    /// Sensor → world rotation (the casters' rotation too).
     pub rot: glam::Mat3,
     pub noise: Noise,
     pub min_range: f32,
@@ -159,11 +179,12 @@ impl ScanJob<'_> {
         for j in cols {
             for i in 0..nb {
                 let ds = self.beams.dir(i, j);
+                let dw = self.rot * ds;
                 // Always three draws per ray, so streams stay aligned across casters.
                 let u_drop: f32 = rng.gen();
                 let n: f32 = rng.sample(StandardNormal);
                 let u_int: f32 = rng.gen();
-                let Some((t, hit)) = self.caster.cast(j, self.beams.elev[i], ds) else {
+                let Some((t, hit)) = self.caster.cast(j, self.beams.elev[i], dw) else {
                     continue;
                 };
                 if u_drop < dropout {
@@ -175,7 +196,6 @@ impl ScanJob<'_> {
                 }
                 let (label, instance) = match hit {
                     Hit::Ground => {
-                        let dw = self.rot * ds;
                         let x = self.origin[0] + (dw.x * t) as f64;
                         let y = self.origin[1] + (dw.y * t) as f64;
                         (self.ground.label_at(x, y), 0)
@@ -186,7 +206,7 @@ impl ScanJob<'_> {
                     }
                 };
                 let fall = 1.0 - 0.3 * (t / 100.0).min(1.0);
-                let it = (reflectivity(label) * fall + (u_int - 0.5) * 0.06).clamp(0.0, 1.0);
+                let it = (reflectivity_fast(label) * fall + (u_int - 0.5) * 0.06).clamp(0.0, 1.0);
                 out.xyz.push(ds * r);
                 out.intensity.push(it);
                 out.ring.push(i as u16);

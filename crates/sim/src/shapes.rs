@@ -253,8 +253,17 @@ pub(crate) fn slab(o: Vec3, d: Vec3, h: Vec3) -> Option<f32> {
         } else {
             let inv = 1.0 / di;
             let (a, b) = ((-hi - oi) * inv, (hi - oi) * inv);
-            t_in = t_in.max(a.min(b));
-            t_out = t_out.min(a.max(b));
+            // Plain selects, not `f32::min`/`max`: no NaN can occur (|di| >=
+            // 1e-12, finite o and h), so only their NaN handling is saved. On a
+            // tie (±0 included) the pick may differ only in the sign of a zero,
+            // which no comparison below sees and which is never returned (t > 0).
+            let (near, far) = if a < b { (a, b) } else { (b, a) };
+            if near > t_in {
+                t_in = near;
+            }
+            if far < t_out {
+                t_out = far;
+            }
         }
     }
     (t_in <= t_out && t_in > 0.0).then_some(t_in)

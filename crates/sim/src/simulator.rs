@@ -377,7 +377,6 @@ impl Simulator {
                         frame: ParryScene::new(&prims[static_len as usize..]),
                         static_len,
                         origin,
-                        rot,
                         max: src.max_range,
                         slope,
                         exclude,
