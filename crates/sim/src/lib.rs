@@ -45,6 +45,7 @@ pub mod overlap;
 pub mod polygon;
 pub mod reference;
 mod scan;
+mod scan_buffer;
 mod scenario;
 mod seed;
 pub mod shapes;

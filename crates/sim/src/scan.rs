@@ -13,10 +13,10 @@ use rand_distr::StandardNormal;
 use crate::caster::{ColumnCaster, Hit};
 use crate::ground::GroundMap;
 use crate::reference::{parry_cast, ParryScene};
+use crate::scan_buffer::ChunkOut;
 use crate::scenario::Noise;
 use crate::seed::{self, Stream};
 use crate::shapes::Primitive;
-use cogrid_lidar::PointCloud;
 
 /// Columns per independent random stream (and per parallel task).
 pub(crate) const CHUNK: usize = 60;
@@ -161,21 +161,21 @@ pub(crate) struct ScanJob<'a> {
 }
 
 impl ScanJob<'_> {
-    /// Number of chunks of the scan.
-    pub(crate) fn chunks(&self) -> usize {
-        self.beams.steps().div_ceil(CHUNK)
+    /// Points of a chunk at most (the last chunk may have fewer rays).
+    pub(crate) fn rays_per_chunk(&self) -> usize {
+        CHUNK * self.beams.elev.len()
     }
 
-    /// Simulates chunk `c` (columns `c·CHUNK ..`).
-    pub(crate) fn run_chunk(&self, c: usize) -> PointCloud {
+    /// Simulates chunk `c` (columns `c·CHUNK ..`) into `out` (room for its
+    /// rays); returns the number of points, the first ones of `out`.
+    pub(crate) fn run_chunk(&self, c: usize, mut out: ChunkOut<'_>) -> usize {
         let mut rng = seed::rng(self.seed, Stream::Scan, self.frame, self.source, c as u64);
         let steps = self.beams.steps();
         let nb = self.beams.elev.len();
         let cols = (c * CHUNK)..((c + 1) * CHUNK).min(steps);
-        let cap = cols.len() * nb;
-        let mut out = with_capacity(cap);
         let sigma = self.noise.range_sigma_m as f32;
         let dropout = self.noise.dropout as f32;
+        let mut k = 0;
         for j in cols {
             for i in 0..nb {
                 let ds = self.beams.dir(i, j);
@@ -207,38 +207,10 @@ impl ScanJob<'_> {
                 };
                 let fall = 1.0 - 0.3 * (t / 100.0).min(1.0);
                 let it = (reflectivity_fast(label) * fall + (u_int - 0.5) * 0.06).clamp(0.0, 1.0);
-                out.xyz.push(ds * r);
-                out.intensity.push(it);
-                out.ring.push(i as u16);
-                out.label.push(label);
-                out.instance.push(instance);
+                out.set(k, ds * r, it, i as u16, label, instance);
+                k += 1;
             }
         }
-        out
+        k
     }
-}
-
-/// An empty cloud with room for `n` points in the fields [`ScanJob::run_chunk`] fills.
-fn with_capacity(n: usize) -> PointCloud {
-    PointCloud {
-        xyz: Vec::with_capacity(n),
-        intensity: Vec::with_capacity(n),
-        ring: Vec::with_capacity(n),
-        label: Vec::with_capacity(n),
-        instance: Vec::with_capacity(n),
-        ..Default::default()
-    }
-}
-
-/// The chunks of one scan (from [`ScanJob::run_chunk`]), joined in order.
-pub(crate) fn concat(parts: Vec<PointCloud>) -> PointCloud {
-    let mut a = with_capacity(parts.iter().map(PointCloud::len).sum());
-    for b in parts {
-        a.xyz.extend(b.xyz);
-        a.intensity.extend(b.intensity);
-        a.ring.extend(b.ring);
-        a.label.extend(b.label);
-        a.instance.extend(b.instance);
-    }
-    a
 }

@@ -12,7 +12,8 @@ use cogrid_lidar::{PointCloud, SensorModel};
 
 use crate::caster::ColumnCaster;
 use crate::reference::ParryScene;
-use crate::scan::{concat, Beams, Caster, ScanJob};
+use crate::scan::{Beams, Caster, ScanJob};
+use crate::scan_buffer::{self, ChunkOut};
 use crate::scenario::{Backend, Scenario};
 use crate::seed::{self, Stream};
 use crate::truth::{FrameTruth, StaticObject, TruthBox};
@@ -405,24 +406,36 @@ impl Simulator {
                 }
             })
             .collect();
-        let tasks: Vec<(usize, usize)> = jobs
+        // Each source's clouds have room for all its rays; chunks (all sources'
+        // in one parallel pass) fill their slices, then each cloud closes its gaps.
+        let mut clouds: Vec<PointCloud> = self
+            .sources
             .iter()
+            .map(|src| scan_buffer::zeroed(src.beams.steps() * src.beams.elev.len()))
+            .collect();
+        let tasks: Vec<(usize, usize, ChunkOut)> = clouds
+            .iter_mut()
+            .zip(&jobs)
             .enumerate()
-            .flat_map(|(s, j)| (0..j.chunks()).map(move |c| (s, c)))
+            .flat_map(|(s, (cloud, j))| {
+                scan_buffer::split(cloud, j.rays_per_chunk())
+                    .into_iter()
+                    .enumerate()
+                    .map(move |(c, out)| (s, c, out))
+            })
             .collect();
-        let parts: Vec<PointCloud> = tasks
-            .par_iter()
-            .map(|&(s, c)| jobs[s].run_chunk(c))
+        let filled: Vec<(usize, usize)> = tasks
+            .into_par_iter()
+            .map(|(s, c, out)| (s, jobs[s].run_chunk(c, out)))
             .collect();
-        // Tasks run source by source, chunk by chunk: split the parts per source
-        // and join each source's chunks into one exactly sized cloud (growing by
-        // doubling copied and page-faulted the points twice), sources in parallel.
-        let mut per_source: Vec<Vec<PointCloud>> = Vec::with_capacity(jobs.len());
-        let mut parts = parts.into_iter();
-        for j in &jobs {
-            per_source.push(parts.by_ref().take(j.chunks()).collect());
-        }
-        let clouds: Vec<PointCloud> = per_source.into_par_iter().map(concat).collect();
+        clouds.par_iter_mut().enumerate().for_each(|(s, cloud)| {
+            let counts: Vec<usize> = filled
+                .iter()
+                .filter(|&&(t, _)| t == s)
+                .map(|&(_, n)| n)
+                .collect();
+            scan_buffer::compact(cloud, jobs[s].rays_per_chunk(), &counts);
+        });
         let mut truth = self.truth(k);
         truth.returns = FrameTruth::count_returns(clouds.iter().map(|c| &c.instance[..]));
         let scans = clouds
