@@ -81,23 +81,33 @@ impl FrameTruth {
     /// `instances[s]` is the `instance` column of source `s`'s scan. The result
     /// is sorted by `(id, source)` with only nonzero counts.
     pub fn count_returns<'a>(instances: impl IntoIterator<Item = &'a [u16]>) -> Vec<ObjectReturns> {
-        // Dense per-source histograms over the 16-bit ids, then (id, source) order.
+        // Dense per-source histograms over the ids up to the largest seen, then
+        // (id, source) order. Id 0 (most points) is skipped before the
+        // increment: counting it chained every point on one counter.
         let mut hist: Vec<Vec<u32>> = Vec::new();
         for inst in instances {
-            let mut h = vec![0u32; 1 << 16];
+            let mut h = vec![0u32; 1];
             for &i in inst {
-                h[i as usize] += 1;
+                if i != 0 {
+                    let i = i as usize;
+                    if i >= h.len() {
+                        h.resize(i + 1, 0);
+                    }
+                    h[i] += 1;
+                }
             }
             hist.push(h);
         }
+        let top = hist.iter().map(Vec::len).max().unwrap_or(0);
         let mut out = Vec::new();
-        for id in 1..1usize << 16 {
+        for id in 1..top {
             for (source, h) in hist.iter().enumerate() {
-                if h[id] > 0 {
+                let n = h.get(id).copied().unwrap_or(0);
+                if n > 0 {
                     out.push(ObjectReturns {
                         id: id as u32,
                         source,
-                        returns: h[id],
+                        returns: n,
                     });
                 }
             }
@@ -328,6 +338,37 @@ impl Footprint {
                 (c * dx + s * dy).abs() <= hl && (-s * dx + c * dy).abs() <= hw
             }
             Footprint::Disc { cx, cy, r } => (x - cx).hypot(y - cy) <= r,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+        /// The same counts as a map over (id, source), ids up to 65535 included.
+        #[test]
+        fn count_returns_matches_a_map(
+            clouds in proptest::collection::vec(
+                proptest::collection::vec(prop_oneof![Just(0u16), 1u16..40, Just(u16::MAX)], 0..200),
+                0..5,
+            )
+        ) {
+            let mut map = std::collections::BTreeMap::new();
+            for (s, c) in clouds.iter().enumerate() {
+                for &i in c.iter().filter(|&&i| i != 0) {
+                    *map.entry((u32::from(i), s)).or_insert(0u32) += 1;
+                }
+            }
+            let want: Vec<ObjectReturns> = map
+                .into_iter()
+                .map(|((id, source), returns)| ObjectReturns { id, source, returns })
+                .collect();
+            let got = FrameTruth::count_returns(clouds.iter().map(|c| &c[..]));
+            prop_assert_eq!(got, want);
         }
     }
 }
