@@ -10,7 +10,7 @@
 
 use glam::{Mat3, Vec3};
 
-use crate::shapes::{cylinder_entry, slab, sphere_entry, to_box_frame, Primitive, Shape};
+use crate::shapes::{cylinder_entry, slab_below, sphere_entry, to_box_frame, Primitive, Shape};
 
 /// What a ray hit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,16 +97,20 @@ impl Prepared {
         }
     }
 
-    /// Entry distance along the unit direction `d` (see [`Shape::ray_entry`]).
+    /// Entry distance along the unit direction `d` (see [`Shape::ray_entry`]),
+    /// or `None` if there is none or it is not below `limit` (boxes may stop early).
     #[inline]
-    fn entry(&self, d: Vec3) -> Option<f32> {
-        match *self {
-            Prepared::Box { lo, c, s, half } => slab(lo, to_box_frame(d, c, s), half),
-            Prepared::TiltedBox { lo, rt, half } => slab(lo, rt * d, half),
+    fn entry_below(&self, d: Vec3, limit: f32) -> Option<f32> {
+        let t = match *self {
+            Prepared::Box { lo, c, s, half } => {
+                return slab_below(lo, to_box_frame(d, c, s), half, limit)
+            }
+            Prepared::TiltedBox { lo, rt, half } => return slab_below(lo, rt * d, half, limit),
             Prepared::Cylinder { px, py, r2, z0, z1 } => cylinder_entry(px, py, r2, z0, z1, d),
             Prepared::Sphere { p, r2 } => sphere_entry(p, r2, d),
             Prepared::Never => None,
-        }
+        };
+        t.filter(|&t| t < limit)
     }
 }
 
@@ -307,11 +311,9 @@ impl<'a> ColumnCaster<'a> {
             if elev < c.el_lo || elev > c.el_hi {
                 continue;
             }
-            if let Some(t) = self.prepared[c.prim as usize].entry(d) {
-                if t < best {
-                    best = t;
-                    hit = Some(Hit::Primitive(c.prim));
-                }
+            if let Some(t) = self.prepared[c.prim as usize].entry_below(d, best) {
+                best = t;
+                hit = Some(Hit::Primitive(c.prim));
             }
         }
         hit.map(|h| (best, h))

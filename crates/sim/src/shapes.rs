@@ -243,6 +243,14 @@ pub(crate) fn sphere_entry(p: Vec3, r2: f32, d: Vec3) -> Option<f32> {
 /// Slab test of a ray against a centred axis-aligned box.
 #[inline]
 pub(crate) fn slab(o: Vec3, d: Vec3, h: Vec3) -> Option<f32> {
+    slab_below(o, d, h, f32::INFINITY)
+}
+
+/// [`slab`], except that `None` also comes early once the entry reaches
+/// `limit` (it only grows axis by axis) or passes the exit (which only shrinks):
+/// the same answer as `slab(..).filter(|&t| t < limit)`.
+#[inline]
+pub(crate) fn slab_below(o: Vec3, d: Vec3, h: Vec3, limit: f32) -> Option<f32> {
     let mut t_in = f32::NEG_INFINITY;
     let mut t_out = f32::INFINITY;
     for (oi, di, hi) in [(o.x, d.x, h.x), (o.y, d.y, h.y), (o.z, d.z, h.z)] {
@@ -264,9 +272,12 @@ pub(crate) fn slab(o: Vec3, d: Vec3, h: Vec3) -> Option<f32> {
             if far < t_out {
                 t_out = far;
             }
+            if t_in >= limit || t_in > t_out {
+                return None;
+            }
         }
     }
-    (t_in <= t_out && t_in > 0.0).then_some(t_in)
+    (t_in <= t_out && t_in > 0.0 && t_in < limit).then_some(t_in)
 }
 
 #[cfg(test)]
