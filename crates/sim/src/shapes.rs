@@ -249,7 +249,7 @@ pub(crate) fn slab(o: Vec3, d: Vec3, h: Vec3) -> Option<f32> {
 /// [`slab`], except that `None` also comes early once the entry reaches
 /// `limit` (it only grows axis by axis) or passes the exit (which only shrinks):
 /// the same answer as `slab(..).filter(|&t| t < limit)`.
-#[inline]
+#[inline(always)]
 pub(crate) fn slab_below(o: Vec3, d: Vec3, h: Vec3, limit: f32) -> Option<f32> {
     let mut t_in = f32::NEG_INFINITY;
     let mut t_out = f32::INFINITY;
