@@ -406,11 +406,12 @@ impl Simulator {
                 }
             })
             .collect();
-        // Each source's clouds have room for all its rays; chunks (all sources'
-        // in one parallel pass) fill their slices, then each cloud closes its gaps.
+        // Each source's clouds have room for all its rays (zeroed in parallel:
+        // that first touch page-faults); chunks (all sources' in one parallel
+        // pass) fill their slices, then each cloud closes its gaps.
         let mut clouds: Vec<PointCloud> = self
             .sources
-            .iter()
+            .par_iter()
             .map(|src| scan_buffer::zeroed(src.beams.steps() * src.beams.elev.len()))
             .collect();
         let tasks: Vec<(usize, usize, ChunkOut)> = clouds
