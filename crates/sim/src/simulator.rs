@@ -12,7 +12,8 @@ use cogrid_lidar::{PointCloud, SensorModel};
 
 use crate::caster::ColumnCaster;
 use crate::reference::ParryScene;
-use crate::scan::{append, Beams, Caster, ScanJob};
+use crate::scan::{Beams, Caster, ScanJob};
+use crate::scan_buffer::{self, ChunkOut};
 use crate::scenario::{Backend, Scenario};
 use crate::seed::{self, Stream};
 use crate::truth::{FrameTruth, StaticObject, TruthBox};
@@ -377,7 +378,6 @@ impl Simulator {
                         frame: ParryScene::new(&prims[static_len as usize..]),
                         static_len,
                         origin,
-                        rot,
                         max: src.max_range,
                         slope,
                         exclude,
@@ -406,19 +406,37 @@ impl Simulator {
                 }
             })
             .collect();
-        let tasks: Vec<(usize, usize)> = jobs
-            .iter()
-            .enumerate()
-            .flat_map(|(s, j)| (0..j.chunks()).map(move |c| (s, c)))
-            .collect();
-        let parts: Vec<PointCloud> = tasks
+        // Each source's clouds have room for all its rays (zeroed in parallel:
+        // that first touch page-faults); chunks (all sources' in one parallel
+        // pass) fill their slices, then each cloud closes its gaps.
+        let mut clouds: Vec<PointCloud> = self
+            .sources
             .par_iter()
-            .map(|&(s, c)| jobs[s].run_chunk(c))
+            .map(|src| scan_buffer::zeroed(src.beams.steps() * src.beams.elev.len()))
             .collect();
-        let mut clouds: Vec<PointCloud> = vec![PointCloud::default(); self.sources.len()];
-        for (&(s, _), part) in tasks.iter().zip(parts) {
-            append(&mut clouds[s], part);
-        }
+        let tasks: Vec<(usize, usize, ChunkOut)> = clouds
+            .iter_mut()
+            .zip(&jobs)
+            .enumerate()
+            .flat_map(|(s, (cloud, j))| {
+                scan_buffer::split(cloud, j.rays_per_chunk())
+                    .into_iter()
+                    .enumerate()
+                    .map(move |(c, out)| (s, c, out))
+            })
+            .collect();
+        let filled: Vec<(usize, usize)> = tasks
+            .into_par_iter()
+            .map(|(s, c, out)| (s, jobs[s].run_chunk(c, out)))
+            .collect();
+        clouds.par_iter_mut().enumerate().for_each(|(s, cloud)| {
+            let counts: Vec<usize> = filled
+                .iter()
+                .filter(|&&(t, _)| t == s)
+                .map(|&(_, n)| n)
+                .collect();
+            scan_buffer::compact(cloud, jobs[s].rays_per_chunk(), &counts);
+        });
         let mut truth = self.truth(k);
         truth.returns = FrameTruth::count_returns(clouds.iter().map(|c| &c.instance[..]));
         let scans = clouds
