@@ -100,6 +100,9 @@ pub struct GroundSegmenter {
     lam_a: Vec<f32>,
     samples: Vec<[f32; 3]>,
     hist: Vec<u32>,
+    /// Per cell of the solved field, for the bilinear lookup from it towards
+    /// the next sector and bin: `[h00, h01 − h00, h10, h11 − h10]`.
+    corners: Vec<[f32; 4]>,
     plane: Option<GroundPlane>,
     /// Range bins solved in the last scan (up to the farthest return).
     active_bins: usize,
@@ -141,6 +144,7 @@ impl GroundSegmenter {
             lam_a,
             samples: Vec::new(),
             hist: Vec::new(),
+            corners: Vec::new(),
             plane: None,
             active_bins: 1,
             report: GroundReport::default(),
@@ -183,22 +187,17 @@ impl GroundSegmenter {
             self.plane = None;
             return;
         }
-        let (mut bad, mut below) = (0, 0);
-        for p in &cloud.xyz {
-            let finite = p.is_finite();
-            bad += usize::from(!finite);
-            below += usize::from(finite && p.z < 0.0);
-        }
+        let (bad, below) = self.locate(cloud);
         self.report.dropped_non_finite = bad;
-        self.locate(cloud);
         let plane = self.fit_plane();
         self.plane = Some(plane);
         self.report.implausible = self.check_plausible(plane, below, n - bad);
         // Residual heights above the plane, bucketed by cell (counting sort).
         self.buckets.prefix();
-        for (i, p) in cloud.xyz.iter().enumerate() {
-            self.buckets.place(self.cell[i], p.z - plane.z(p.x, p.y));
-        }
+        self.buckets.place_all(
+            &self.cell,
+            cloud.xyz.iter().map(|p| p.z - plane.z(p.x, p.y)),
+        );
         self.buckets.finish();
         let prm = &self.params;
         self.stats
@@ -240,8 +239,10 @@ impl GroundSegmenter {
     }
 
     /// Pass 1: grid coordinates and cell of every point, counted into the
-    /// buckets, and the two lowest returns of every near-field cell.
-    fn locate(&mut self, cloud: &PointCloud) {
+    /// buckets, and the two lowest returns of every near-field cell. Returns
+    /// the number of points with a non-finite coordinate and of finite points
+    /// below the sensor (`z < 0`).
+    fn locate(&mut self, cloud: &PointCloud) -> (usize, usize) {
         let n = cloud.len();
         let g = self.grid;
         let nf_cells = self.near_field_bins() * g.sectors;
@@ -265,15 +266,27 @@ impl GroundSegmenter {
         self.nf_low.resize(nf_cells, [[0.0, 0.0, f32::INFINITY]; 2]);
         self.nf_count.clear();
         self.nf_count.resize(nf_cells, 0);
+        let (mut bad, mut below) = (0, 0);
+        // Consecutive points mostly share a cell (a ring crossing a sector):
+        // counted by runs, one bucket update per run.
+        let (mut run_c, mut run_k) = (NO_CELL, 0u32);
         for ((p, cell), (&u, &v)) in cloud
             .xyz
             .iter()
             .zip(self.cell.iter_mut())
             .zip(self.u.iter().zip(&self.v))
         {
+            let finite = p.is_finite();
+            bad += usize::from(!finite);
+            below += usize::from(finite && p.z < 0.0);
             let c = g.cell_of_finite(u, v, p.z);
             *cell = c;
-            self.buckets.count(c);
+            if c == run_c {
+                run_k += 1;
+            } else {
+                self.buckets.count_run(run_c, run_k);
+                (run_c, run_k) = (c, 1);
+            }
             if (c as usize) < nf_cells {
                 let c = c as usize;
                 self.nf_count[c] += 1;
@@ -287,6 +300,8 @@ impl GroundSegmenter {
                 }
             }
         }
+        self.buckets.count_run(run_c, run_k);
+        (bad, below)
     }
 
     /// Near-field samples (lowest return of each near cell, second lowest when
@@ -344,6 +359,28 @@ impl GroundSegmenter {
             outlier: prm.outlier_height,
             discontinuity: prm.discontinuity,
         });
+        self.fill_corners();
+    }
+
+    /// The corner table of [`residual_at`](Self::residual_at) from the field.
+    fn fill_corners(&mut self) {
+        let (s_n, b_n) = (self.grid.sectors, self.active_bins);
+        let h = &self.mrf.h;
+        self.corners.clear();
+        self.corners.reserve(s_n * b_n);
+        for b0 in 0..b_n {
+            let b1 = (b0 + 1).min(b_n - 1);
+            let (r0, r1) = (b0 * s_n, b1 * s_n);
+            for s0 in 0..s_n {
+                let s1 = if s0 + 1 == s_n { 0 } else { s0 + 1 };
+                self.corners.push([
+                    h[r0 + s0],
+                    h[r0 + s1] - h[r0 + s0],
+                    h[r1 + s0],
+                    h[r1 + s1] - h[r1 + s0],
+                ]);
+            }
+        }
     }
 
     /// Ground residual at continuous grid coordinates, bilinear over cell centres
@@ -379,14 +416,11 @@ impl GroundSegmenter {
         let s0i = (fu + 1.0) as i32 as usize;
         let t = fu + 1.0 - s0i as f32;
         let s0 = if s0i == 0 { s_n - 1 } else { s0i - 1 };
-        let s1 = if s0 + 1 == s_n { 0 } else { s0 + 1 };
         let b0 = fv as i32 as usize;
-        let b1 = (b0 + 1).min(b_n - 1);
         let w = fv - b0 as f32;
-        let h = &self.mrf.h;
-        let (r0, r1) = (b0 * s_n, b1 * s_n);
-        let lo = h[r0 + s0] + t * (h[r0 + s1] - h[r0 + s0]);
-        let hi = h[r1 + s0] + t * (h[r1 + s1] - h[r1 + s0]);
+        let k = &self.corners[b0 * s_n + s0];
+        let lo = k[0] + t * k[1];
+        let hi = k[2] + t * k[3];
         lo + w * (hi - lo)
     }
 

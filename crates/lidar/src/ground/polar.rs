@@ -103,9 +103,10 @@ impl PolarGrid {
 /// Points bucketed by cell: `z[start[c]..start[c + 1]]` are the heights of the
 /// points in cell `c`.
 ///
-/// Filled in three steps so the caller can fuse them with its own passes:
-/// [`begin`](Self::begin), [`count`](Self::count) per point, [`prefix`](Self::prefix),
-/// [`place`](Self::place) per point (same order), [`finish`](Self::finish).
+/// Filled in steps so the caller can fuse the counting with its own pass:
+/// [`begin`](Self::begin), [`count_run`](Self::count_run) per run of points in
+/// one cell, [`prefix`](Self::prefix), [`place_all`](Self::place_all) (same
+/// point order), [`finish`](Self::finish).
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Buckets {
     pub start: Vec<u32>,
@@ -118,10 +119,11 @@ impl Buckets {
         self.start.resize(cells + 1, 0);
     }
 
+    /// Counts `k` points of cell `c` (none for [`NO_CELL`]).
     #[inline(always)]
-    pub fn count(&mut self, c: u32) {
+    pub fn count_run(&mut self, c: u32, k: u32) {
         if c != NO_CELL {
-            self.start[c as usize + 1] += 1;
+            self.start[c as usize + 1] += k;
         }
     }
 
@@ -135,13 +137,29 @@ impl Buckets {
         self.z.resize(total, 0.0);
     }
 
-    /// Places a point; `start[c]` serves as the running cursor until `finish`.
-    #[inline(always)]
-    pub fn place(&mut self, c: u32, z: f32) {
-        if c != NO_CELL {
-            let k = self.start[c as usize] as usize;
-            self.z[k] = z;
-            self.start[c as usize] += 1;
+    /// Places every point (`cell[i]` and `z` in point order; [`NO_CELL`] left
+    /// out), `start[c]` serving as the running cursor until `finish`. The
+    /// cursor of a run of points in one cell stays in a register.
+    pub fn place_all(&mut self, cell: &[u32], z: impl Iterator<Item = f32>) {
+        let (mut cur, mut k) = (NO_CELL, 0usize);
+        for (&c, v) in cell.iter().zip(z) {
+            if c != cur {
+                if cur != NO_CELL {
+                    self.start[cur as usize] = k as u32;
+                }
+                cur = c;
+                if c == NO_CELL {
+                    continue;
+                }
+                k = self.start[c as usize] as usize;
+            } else if c == NO_CELL {
+                continue;
+            }
+            self.z[k] = v;
+            k += 1;
+        }
+        if cur != NO_CELL {
+            self.start[cur as usize] = k as u32;
         }
     }
 
@@ -158,12 +176,10 @@ impl Buckets {
     pub fn fill(&mut self, cells: usize, cell: &[u32], z: &[f32]) {
         self.begin(cells);
         for &c in cell {
-            self.count(c);
+            self.count_run(c, 1);
         }
         self.prefix();
-        for (i, &c) in cell.iter().enumerate() {
-            self.place(c, z[i]);
-        }
+        self.place_all(cell, z.iter().copied());
         self.finish();
     }
 
@@ -207,6 +223,27 @@ mod tests {
         // Reuse with fewer cells.
         b.fill(1, &[0, 0], &[1.0, 2.0]);
         assert_eq!(b.start, vec![0, 2]);
+    }
+
+    #[test]
+    fn runs_and_gaps_bucket_like_a_stable_sort() {
+        let cell = [
+            1u32, 1, NO_CELL, NO_CELL, 1, 0, 0, NO_CELL, 2, 2, 2, 0, NO_CELL,
+        ];
+        let z: Vec<f32> = (0..cell.len()).map(|i| i as f32).collect();
+        let mut b = Buckets::default();
+        b.begin(3);
+        let mut i = 0;
+        while i < cell.len() {
+            let k = cell[i..].iter().take_while(|&&c| c == cell[i]).count();
+            b.count_run(cell[i], k as u32);
+            i += k;
+        }
+        b.prefix();
+        b.place_all(&cell, z.iter().copied());
+        b.finish();
+        assert_eq!(b.start, vec![0, 3, 6, 9]);
+        assert_eq!(b.z, vec![5.0, 6.0, 11.0, 0.0, 1.0, 4.0, 8.0, 9.0, 10.0]);
     }
 
     #[test]
