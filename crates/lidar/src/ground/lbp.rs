@@ -138,20 +138,39 @@ impl Mrf {
                 self.send(c, INNER, c - s_n, OUTER, l, prior);
             }
         }
-        // Around, both ways.
-        for b in 0..b_n {
-            let lam = self.lam_a[b];
-            let row = b * s_n;
-            for s in 0..s_n {
-                let c = row + s;
-                let t = if s + 1 == s_n { row } else { c + 1 };
-                let l = lam * self.rho_a[c];
+        // Around, both ways. Rows are independent here: two at a time, so
+        // their chains of dependent messages overlap (same messages, same order
+        // within a row).
+        let mut b = 0;
+        while b + 1 < b_n {
+            self.around([b, b + 1], prior);
+            b += 2;
+        }
+        if b < b_n {
+            self.around([b, b], prior);
+        }
+    }
+
+    /// The two azimuthal sweeps of rows `bs` (the same row twice: that row once).
+    #[inline(always)]
+    fn around(&mut self, bs: [usize; 2], prior: f32) {
+        let s_n = self.sectors;
+        let rows = if bs[0] == bs[1] { 1 } else { 2 };
+        let lam = [self.lam_a[bs[0]], self.lam_a[bs[1]]];
+        let row = [bs[0] * s_n, bs[1] * s_n];
+        for s in 0..s_n {
+            for k in 0..rows {
+                let c = row[k] + s;
+                let t = if s + 1 == s_n { row[k] } else { c + 1 };
+                let l = lam[k] * self.rho_a[c];
                 self.send(c, NEXT, t, PREV, l, prior);
             }
-            for s in (0..s_n).rev() {
-                let c = row + s;
-                let t = if s == 0 { row + s_n - 1 } else { c - 1 };
-                let l = lam * self.rho_a[t];
+        }
+        for s in (0..s_n).rev() {
+            for k in 0..rows {
+                let c = row[k] + s;
+                let t = if s == 0 { row[k] + s_n - 1 } else { c - 1 };
+                let l = lam[k] * self.rho_a[t];
                 self.send(c, PREV, t, NEXT, l, prior);
             }
         }
@@ -187,7 +206,7 @@ impl Mrf {
                 if b + 1 < b_n {
                     self.rho_r[c] = robust(self.h[c + s_n] - self.h[c], prm.discontinuity);
                 }
-                let t = b * s_n + (s + 1) % s_n;
+                let t = b * s_n + if s + 1 == s_n { 0 } else { s + 1 };
                 self.rho_a[c] = robust(self.h[t] - self.h[c], prm.discontinuity);
             }
         }

@@ -38,14 +38,20 @@ pub(crate) fn drop_deep_returns(
         for s in 0..s_n {
             let c = b * s_n + s;
             let z = orig[c];
-            if z.is_nan() {
+            // The floor below is at most `-depth` (`min` ignores a NaN side):
+            // a low at or above `-depth` is never deep, whatever its neighbours.
+            if z.is_nan() || z >= -depth {
                 continue;
             }
             let mut nb = [0f32; 8];
             let mut k = 0;
             for bb in b.saturating_sub(1)..(b + 2).min(b_n) {
-                for ds in [s_n - 1, 0, 1] {
-                    let cc = bb * s_n + (s + ds) % s_n;
+                let (left, right) = (
+                    if s == 0 { s_n - 1 } else { s - 1 },
+                    if s + 1 == s_n { 0 } else { s + 1 },
+                );
+                for ss in [left, s, right] {
+                    let cc = bb * s_n + ss;
                     if cc != c && !orig[cc].is_nan() {
                         nb[k] = orig[cc];
                         k += 1;
