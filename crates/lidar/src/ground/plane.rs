@@ -162,6 +162,17 @@ pub(crate) fn support(samples: &[[f32; 3]], plane: &GroundPlane, radius: f32) ->
     score
 }
 
+/// [`support`] of samples all within the radius: the same score, branch-free
+/// (the two cases exclude each other, `BELOW_BAND > SUPPORT_BAND`).
+fn support_near(near: &[[f32; 3]], plane: &GroundPlane) -> i64 {
+    let mut score = 0i32;
+    for s in near {
+        let d = s[2] - plane.z(s[0], s[1]);
+        score += i32::from(d.abs() <= SUPPORT_BAND) - 2 * i32::from(d < -BELOW_BAND);
+    }
+    i64::from(score)
+}
+
 /// The best-supported plane through triples of samples within `radius`
 /// (deterministic: the triples come from a fixed-seed generator), or `None`
 /// with fewer than 8 samples or no plane within `max_tilt_deg`.
@@ -201,7 +212,7 @@ pub(crate) fn sampled_candidate(
         if (plane.a * plane.a + plane.b * plane.b).sqrt() > max_tan {
             continue;
         }
-        let sc = support(&near, &plane, radius);
+        let sc = support_near(&near, &plane);
         if best.is_none_or(|(b, _)| sc > b) {
             best = Some((sc, plane));
         }
@@ -286,6 +297,22 @@ fn fit_from_level(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn branch_free_support_matches_support() {
+        let plane = GroundPlane {
+            a: 0.02,
+            b: -0.01,
+            c: -1.7,
+        };
+        let s: Vec<[f32; 3]> = (0..500)
+            .map(|i| {
+                let (x, y) = ((i % 23) as f32 - 11.0, (i % 17) as f32 - 8.0);
+                [x, y, plane.z(x, y) + ((i * 37) % 101) as f32 * 0.01 - 0.5]
+            })
+            .collect();
+        assert_eq!(support_near(&s, &plane), support(&s, &plane, 100.0));
+    }
 
     #[test]
     fn recovers_a_tilted_plane_among_obstacles() {
