@@ -138,28 +138,28 @@ impl Mrf {
                 self.send(c, INNER, c - s_n, OUTER, l, prior);
             }
         }
-        // Around, both ways. Rows are independent here: two at a time, so
+        // Around, both ways. Rows are independent here: four at a time, so
         // their chains of dependent messages overlap (same messages, same order
         // within a row).
         let mut b = 0;
-        while b + 1 < b_n {
-            self.around([b, b + 1], prior);
-            b += 2;
+        while b + 4 <= b_n {
+            self.around::<4>(b, prior);
+            b += 4;
         }
-        if b < b_n {
-            self.around([b, b], prior);
+        while b < b_n {
+            self.around::<1>(b, prior);
+            b += 1;
         }
     }
 
-    /// The two azimuthal sweeps of rows `bs` (the same row twice: that row once).
+    /// The two azimuthal sweeps of rows `b0..b0 + R`, interleaved.
     #[inline(always)]
-    fn around(&mut self, bs: [usize; 2], prior: f32) {
+    fn around<const R: usize>(&mut self, b0: usize, prior: f32) {
         let s_n = self.sectors;
-        let rows = if bs[0] == bs[1] { 1 } else { 2 };
-        let lam = [self.lam_a[bs[0]], self.lam_a[bs[1]]];
-        let row = [bs[0] * s_n, bs[1] * s_n];
+        let lam: [f32; R] = std::array::from_fn(|k| self.lam_a[b0 + k]);
+        let row: [usize; R] = std::array::from_fn(|k| (b0 + k) * s_n);
         for s in 0..s_n {
-            for k in 0..rows {
+            for k in 0..R {
                 let c = row[k] + s;
                 let t = if s + 1 == s_n { row[k] } else { c + 1 };
                 let l = lam[k] * self.rho_a[c];
@@ -167,7 +167,7 @@ impl Mrf {
             }
         }
         for s in (0..s_n).rev() {
-            for k in 0..rows {
+            for k in 0..R {
                 let c = row[k] + s;
                 let t = if s == 0 { row[k] + s_n - 1 } else { c - 1 };
                 let l = lam[k] * self.rho_a[t];
