@@ -90,9 +90,8 @@ pub struct GroundSegmenter {
     cell: Vec<u32>,
     // Per bucketed point.
     buckets: Buckets,
-    // Near-field cells: the two lowest returns and the count.
+    // Near-field cells: the two lowest returns (their counts are the buckets').
     nf_low: Vec<[[f32; 3]; 2]>,
-    nf_count: Vec<u32>,
     // Per cell.
     stats: CellStats,
     mrf: Mrf,
@@ -137,7 +136,6 @@ impl GroundSegmenter {
             cell: Vec::new(),
             buckets: Buckets::default(),
             nf_low: Vec::new(),
-            nf_count: Vec::new(),
             stats: CellStats::default(),
             mrf: Mrf::default(),
             lam_r,
@@ -264,8 +262,6 @@ impl GroundSegmenter {
         self.buckets.begin(g.cells());
         self.nf_low.clear();
         self.nf_low.resize(nf_cells, [[0.0, 0.0, f32::INFINITY]; 2]);
-        self.nf_count.clear();
-        self.nf_count.resize(nf_cells, 0);
         let (mut bad, mut below) = (0, 0);
         // Consecutive points mostly share a cell (a ring crossing a sector):
         // counted by runs, one bucket update per run.
@@ -288,9 +284,7 @@ impl GroundSegmenter {
                 (run_c, run_k) = (c, 1);
             }
             if (c as usize) < nf_cells {
-                let c = c as usize;
-                self.nf_count[c] += 1;
-                let lows = &mut self.nf_low[c];
+                let lows = &mut self.nf_low[c as usize];
                 let q = [p.x, p.y, p.z];
                 if p.z < lows[0][2] {
                     lows[1] = lows[0];
@@ -305,12 +299,13 @@ impl GroundSegmenter {
     }
 
     /// Near-field samples (lowest return of each near cell, second lowest when
-    /// it has 3+) and the plane fit.
+    /// it has 3+) and the plane fit. Between `locate` and `Buckets::prefix`:
+    /// `start[c + 1]` is still the count of cell `c`.
     fn fit_plane(&mut self) -> GroundPlane {
         let prm = &self.params;
         let seed = prm.sensor_height.map(|h| -h);
         self.samples.clear();
-        for (lows, &k) in self.nf_low.iter().zip(&self.nf_count) {
+        for (lows, &k) in self.nf_low.iter().zip(&self.buckets.start[1..]) {
             match k {
                 0 => {}
                 1 | 2 => self.samples.push(lows[0]),
