@@ -263,9 +263,6 @@ impl GroundSegmenter {
         self.nf_low.clear();
         self.nf_low.resize(nf_cells, [[0.0, 0.0, f32::INFINITY]; 2]);
         let (mut bad, mut below) = (0, 0);
-        // Consecutive points mostly share a cell (a ring crossing a sector):
-        // counted by runs, one bucket update per run.
-        let (mut run_c, mut run_k) = (NO_CELL, 0u32);
         for ((p, cell), (&u, &v)) in cloud
             .xyz
             .iter()
@@ -277,12 +274,7 @@ impl GroundSegmenter {
             below += usize::from(finite && p.z < 0.0);
             let c = g.cell_of_finite(u, v, p.z);
             *cell = c;
-            if c == run_c {
-                run_k += 1;
-            } else {
-                self.buckets.count_run(run_c, run_k);
-                (run_c, run_k) = (c, 1);
-            }
+            self.buckets.count_run(c, 1);
             if (c as usize) < nf_cells {
                 let lows = &mut self.nf_low[c as usize];
                 let q = [p.x, p.y, p.z];
@@ -294,7 +286,6 @@ impl GroundSegmenter {
                 }
             }
         }
-        self.buckets.count_run(run_c, run_k);
         (bad, below)
     }
 

@@ -104,8 +104,8 @@ impl PolarGrid {
 /// points in cell `c`.
 ///
 /// Filled in steps so the caller can fuse the counting with its own pass:
-/// [`begin`](Self::begin), [`count_run`](Self::count_run) per run of points in
-/// one cell, [`prefix`](Self::prefix), [`place_all`](Self::place_all) (same
+/// [`begin`](Self::begin), [`count_run`](Self::count_run) per point (or run of
+/// points in one cell), [`prefix`](Self::prefix), [`place_all`](Self::place_all) (same
 /// point order), [`finish`](Self::finish).
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Buckets {
@@ -138,28 +138,16 @@ impl Buckets {
     }
 
     /// Places every point (`cell[i]` and `z` in point order; [`NO_CELL`] left
-    /// out), `start[c]` serving as the running cursor until `finish`. The
-    /// cursor of a run of points in one cell stays in a register.
+    /// out), `start[c]` serving as the running cursor until `finish`.
+    /// (Tracking runs of points in one cell to keep the cursor in a register
+    /// measured slower on KITTI: the run ends are mispredicted branches.)
     pub fn place_all(&mut self, cell: &[u32], z: impl Iterator<Item = f32>) {
-        let (mut cur, mut k) = (NO_CELL, 0usize);
         for (&c, v) in cell.iter().zip(z) {
-            if c != cur {
-                if cur != NO_CELL {
-                    self.start[cur as usize] = k as u32;
-                }
-                cur = c;
-                if c == NO_CELL {
-                    continue;
-                }
-                k = self.start[c as usize] as usize;
-            } else if c == NO_CELL {
-                continue;
+            if c != NO_CELL {
+                let k = self.start[c as usize] as usize;
+                self.z[k] = v;
+                self.start[c as usize] += 1;
             }
-            self.z[k] = v;
-            k += 1;
-        }
-        if cur != NO_CELL {
-            self.start[cur as usize] = k as u32;
         }
     }
 
