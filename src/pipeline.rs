@@ -136,51 +136,27 @@ impl Pipeline {
             min_points: cfg.eval.dbscan_min_points,
         };
         let visibility = visibility(&observed, frames);
-        // The filter modes run side by side (each pass is mostly one thread
-        // with the filter's rows in parallel); the configured mode, first,
-        // writes the outputs and runs the object level.
         let final_passes = |map: &MapGrid| -> Result<_, PipelineError> {
             let fusion = MapFusion::new(map);
-            let bars = indicatif::MultiProgress::new();
-            let modes = cfg.filter_modes();
-            let results = std::thread::scope(|scope| {
-                let handles: Vec<_> = modes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &mode)| {
-                        let mut pb = self.bar(n, &format!("final {}", mode_name(mode)));
-                        if self.progress {
-                            pb = bars.add(pb);
-                        }
-                        let pass = FinalPass {
-                            cfg,
-                            observed: &observed,
-                            map,
-                            fusion: &fusion,
-                            protocol: &protocol,
-                            roi_window,
-                            dbscan,
-                            truth,
-                            frames,
-                            visibility: visibility.as_ref(),
-                            outputs: if i == 0 { Some(&outputs) } else { None },
-                        };
-                        scope.spawn(move || {
-                            let r = pass.run(mode, &pb);
-                            pb.finish_and_clear();
-                            r
-                        })
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-                    .collect::<Vec<_>>()
-            });
             let mut filters = Vec::new();
             let mut object_level = None;
-            for r in results {
-                let (scores, tracked) = r?;
+            for (i, mode) in cfg.filter_modes().into_iter().enumerate() {
+                let pb = self.bar(n, &format!("final {}", mode_name(mode)));
+                let pass = FinalPass {
+                    cfg,
+                    observed: &observed,
+                    map,
+                    fusion: &fusion,
+                    protocol: &protocol,
+                    roi_window,
+                    dbscan,
+                    truth,
+                    frames,
+                    visibility: visibility.as_ref(),
+                    outputs: if i == 0 { Some(&outputs) } else { None },
+                };
+                let (scores, tracked) = pass.run(mode, &pb)?;
+                pb.finish_and_clear();
                 filters.push(scores);
                 if tracked.is_some() {
                     object_level = tracked;

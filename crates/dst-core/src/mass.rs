@@ -202,17 +202,11 @@ impl Mass {
 
     /// If all mass is on one set, that set.
     pub fn as_categorical(&self) -> Option<FocalSet> {
-        // The focal sets as a bit mask (one vector compare), not an iterator:
-        // this runs for every cell of every final grid.
-        let mut focal = 0u32;
-        for (i, &v) in self.m.iter().enumerate() {
-            focal |= u32::from(v > 0.0) << i;
+        let mut it = self.focal_elements();
+        match (it.next(), it.next()) {
+            (Some((a, v)), None) if (v - 1.0).abs() <= MASS_TOLERANCE => Some(a),
+            _ => None,
         }
-        if focal.count_ones() != 1 {
-            return None;
-        }
-        let a = focal.trailing_zeros() as usize;
-        ((self.m[a] - 1.0).abs() <= MASS_TOLERANCE).then(|| FocalSet::from_bits_retain(a as u8))
     }
 }
 

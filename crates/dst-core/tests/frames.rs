@@ -1,5 +1,4 @@
-//! The map frame Θ_M: refine/coarsen laws, typed fusion, sparse round trips;
-//! `as_categorical` against its definition.
+//! The map frame Θ_M: refine/coarsen laws, typed fusion, sparse round trips.
 
 mod common;
 
@@ -106,37 +105,5 @@ proptest! {
     fn map_mass_round_trips_through_pairs(m in map_mass()) {
         let back = MapMass::from_pairs(m.focal_elements()).unwrap();
         prop_assert_eq!(back, m);
-    }
-}
-
-proptest! {
-    #![proptest_config(config())]
-
-    /// `as_categorical` is "one focal set (m > 0), of mass 1 within
-    /// MASS_TOLERANCE", on any array: zeros of both signs, negatives, NaN,
-    /// masses near 1 and exact categorical masses.
-    #[test]
-    fn as_categorical_is_its_definition(
-        raw in prop::collection::vec(
-            prop_oneof![
-                Just(0.0f32), Just(-0.0f32), Just(1.0f32), Just(f32::NAN),
-                1.0f32 - 1e-5..1.0f32 + 1e-5, -1.0f32..1.0f32,
-            ],
-            16,
-        ),
-        keep in 0usize..17,
-    ) {
-        let mut v = [0.0f32; 16];
-        for (i, x) in raw.iter().enumerate() {
-            // Often all but one set zero, to reach the categorical case.
-            v[i] = if keep < 16 && i != keep { 0.0 } else { *x };
-        }
-        let m = Mass::from_array_unchecked(v);
-        let mut it = m.focal_elements();
-        let want = match (it.next(), it.next()) {
-            (Some((a, x)), None) if (x - 1.0).abs() <= cogrid_dst_core::MASS_TOLERANCE => Some(a),
-            _ => None,
-        };
-        prop_assert_eq!(m.as_categorical(), want);
     }
 }

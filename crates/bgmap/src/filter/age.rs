@@ -60,19 +60,11 @@ impl Ager {
 pub fn discount_dynamic(m: &Mass, alpha: f32, alpha_d: f32) -> Mass {
     let v = m.as_array();
     let mut o = [0.0f32; 16];
-    let mut nonzero = 0u32;
-    for a in 0..15 {
-        o[a] = v[a] - alpha * v[a];
-        nonzero |= u32::from(v[a] != 0.0) << a;
-    }
-    // Σ α·v[a] in index order, over the non-zero terms only: a zero term adds
-    // ±0 to a sum that starts at +0.0 and is never −0.0, so skipping it
-    // changes no bit (and a mass has few focal sets).
     let mut moved = 0.0f32;
-    while nonzero != 0 {
-        let a = nonzero.trailing_zeros() as usize;
-        moved += alpha * v[a];
-        nonzero &= nonzero - 1;
+    for a in 0..15 {
+        let t = alpha * v[a];
+        o[a] = v[a] - t;
+        moved += t;
     }
     o[15] = v[15] + moved;
     let (f, d) = (FocalSet::F.index(), FocalSet::D.index());
@@ -134,31 +126,6 @@ mod tests {
             prop_assert!(d.as_array().iter().all(|&v| v >= 0.0));
             prop_assert!((d.get(FocalSet::I) - (1.0 - a) * m.get(FocalSet::I)).abs() < 1e-6);
             prop_assert!((d.get(FocalSet::D) - (1.0 - a) * (1.0 - ad) * m.get(FocalSet::D)).abs() < 1e-6);
-        }
-
-        /// The sparse sum is the plain serial loop's, bit for bit.
-        #[test]
-        fn discount_is_the_plain_loop_bit_for_bit(
-            m in prop_oneof![arb_mass(), cogrid_dst_core::strategies::sparse_mass(3)],
-            a in 0.0f32..1.0, ad in 0.0f32..1.0,
-        ) {
-            let v = m.as_array();
-            let mut o = [0.0f32; 16];
-            let mut moved = 0.0f32;
-            for i in 0..15 {
-                let t = a * v[i];
-                o[i] = v[i] - t;
-                moved += t;
-            }
-            o[15] = v[15] + moved;
-            let (f, d) = (FocalSet::F.index(), FocalSet::D.index());
-            for i in [d, d | 2, d | 4, d | 6] {
-                let t = ad * o[i];
-                o[i] -= t;
-                o[i | f] += t;
-            }
-            let got = discount_dynamic(&m, a, ad);
-            prop_assert_eq!(got.as_array().map(f32::to_bits), o.map(f32::to_bits));
         }
 
         #[test]

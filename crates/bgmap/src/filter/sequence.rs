@@ -41,7 +41,7 @@ use rayon::prelude::*;
 
 use super::age::Ager;
 use super::step::{step_row, step_with, RowScratch};
-use super::step_tables::{is_vacuous_bits, StepTables};
+use super::step_tables::StepTables;
 use crate::checkpoints::Checkpoints;
 use crate::extent::Placement;
 use crate::{BgmapError, FilterCombination, FilterMode, FilterParams, Observation};
@@ -246,11 +246,6 @@ fn forward_and_smooth<O: Observation + ?Sized>(
     let place = Placement::of(f.geometry(), obs.geometry())?;
     let w = f.width().max(1);
     let ager = tables.ager();
-    // A never-observed backward state (and forward state) takes stored images:
-    // the same values, bit for bit, without aging and combining.
-    let vacuous = Mass::vacuous();
-    let pred_of_vacuous = ager.apply(&vacuous);
-    let smooth_of_vacuous = smooth_cell(comb, &vacuous, &pred_of_vacuous)?;
     f.cells_mut()
         .par_chunks_mut(w)
         .zip(bs.cells_mut().par_chunks_mut(w))
@@ -260,11 +255,8 @@ fn forward_and_smooth<O: Observation + ?Sized>(
             |scratch, (r, (frow, brow))| -> Result<(), BgmapError> {
                 step_row(tables, comb, &place, obs, r, None, frow, scratch)?;
                 for (fm, bm) in frow.iter().zip(brow.iter_mut()) {
-                    *bm = match (is_vacuous_bits(bm), is_vacuous_bits(fm)) {
-                        (true, true) => smooth_of_vacuous,
-                        (true, false) => smooth_cell(comb, fm, &pred_of_vacuous)?,
-                        (false, _) => smooth_cell(comb, fm, &ager.apply(bm))?,
-                    };
+                    let pred = ager.apply(bm);
+                    *bm = smooth_cell(comb, fm, &pred)?;
                 }
                 Ok(())
             },

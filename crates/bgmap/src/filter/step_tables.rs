@@ -43,8 +43,6 @@ pub(crate) struct StepTables {
     routes: [Route; 16],
     ager: Ager,
     comb: FilterCombination,
-    /// The step of the vacuous mass under a Θ observation.
-    theta_of_vacuous: Mass,
 }
 
 impl StepTables {
@@ -69,14 +67,7 @@ impl StepTables {
                 *route = Route::Collapse(a);
             }
         }
-        let mut t = StepTables {
-            routes,
-            ager,
-            comb,
-            theta_of_vacuous: Mass::vacuous(),
-        };
-        t.theta_of_vacuous = t.fold(FocalSet::THETA, &Mass::vacuous());
-        t
+        StepTables { routes, ager, comb }
     }
 
     /// The aging step alone (steps 1–2).
@@ -94,28 +85,17 @@ impl StepTables {
                 o[a] = sum16(m.as_array());
                 Mass::from_array_unchecked(o)
             }
-            Route::Fold if c == FocalSet::THETA && is_vacuous_bits(m) => self.theta_of_vacuous,
-            Route::Fold => self.fold(c, m),
+            Route::Fold => {
+                let aged = self.ager.apply(m);
+                match self.comb {
+                    FilterCombination::ObservationPriority => {
+                        map_priority_categorical_map(c, &aged)
+                    }
+                    FilterCombination::Conjunctive => conjunctive_categorical(c, &aged),
+                }
+            }
         }
     }
-
-    /// Aging, then the one-set kernel of `c`.
-    #[inline(always)]
-    fn fold(&self, c: FocalSet, m: &Mass) -> Mass {
-        let aged = self.ager.apply(m);
-        match self.comb {
-            FilterCombination::ObservationPriority => map_priority_categorical_map(c, &aged),
-            FilterCombination::Conjunctive => conjunctive_categorical(c, &aged),
-        }
-    }
-}
-
-/// Whether `m` has exactly the bits of the vacuous mass (m(Θ) = 1.0, all
-/// else +0.0).
-#[inline(always)]
-pub(crate) fn is_vacuous_bits(m: &Mass) -> bool {
-    let v = m.as_array();
-    v[15].to_bits() == 1.0f32.to_bits() && v[..15].iter().all(|x| x.to_bits() == 0)
 }
 
 /// `Some(a)` if every image is e_a (its one non-zero within 1e-6 of 1).
@@ -196,30 +176,6 @@ mod tests {
             prop_assert!(got.max_abs_diff(&want) <= 2e-6, "{:?} vs {:?}", got, want);
             let vac = combine_vacuous(p.combination, ager.apply(&m));
             prop_assert!(t.step(FocalSet::THETA, &m).max_abs_diff(&vac) <= 2e-6);
-        }
-    }
-
-    /// The stored image of a never-observed cell is the folded step's, bit
-    /// for bit, for every decay and combination; a mass one ulp off vacuous
-    /// takes the fold.
-    #[test]
-    fn vacuous_image_is_the_fold_bit_for_bit() {
-        for (to_free, conj) in [(true, false), (false, false), (true, true), (false, true)] {
-            let p = params(0.1, 0.5, to_free, conj);
-            let t = StepTables::new(Ager::of(&p).unwrap(), p.combination);
-            let v = Mass::vacuous();
-            let bits = |m: &Mass| m.as_array().map(f32::to_bits);
-            assert_eq!(
-                bits(&t.step(FocalSet::THETA, &v)),
-                bits(&t.fold(FocalSet::THETA, &v))
-            );
-            assert!(is_vacuous_bits(&v));
-            let mut near = *v.as_array();
-            near[1] = f32::from_bits(1);
-            assert!(!is_vacuous_bits(&Mass::from_array_unchecked(near)));
-            let mut neg = *v.as_array();
-            neg[3] = -0.0;
-            assert!(!is_vacuous_bits(&Mass::from_array_unchecked(neg)));
         }
     }
 
