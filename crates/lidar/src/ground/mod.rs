@@ -274,7 +274,7 @@ impl GroundSegmenter {
             below += usize::from(finite && p.z < 0.0);
             let c = g.cell_of_finite(u, v, p.z);
             *cell = c;
-            self.buckets.count_run(c, 1);
+            self.buckets.count(c);
             if (c as usize) < nf_cells {
                 let lows = &mut self.nf_low[c as usize];
                 let q = [p.x, p.y, p.z];

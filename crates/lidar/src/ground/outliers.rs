@@ -45,11 +45,11 @@ pub(crate) fn drop_deep_returns(
             }
             let mut nb = [0f32; 8];
             let mut k = 0;
+            let (left, right) = (
+                if s == 0 { s_n - 1 } else { s - 1 },
+                if s + 1 == s_n { 0 } else { s + 1 },
+            );
             for bb in b.saturating_sub(1)..(b + 2).min(b_n) {
-                let (left, right) = (
-                    if s == 0 { s_n - 1 } else { s - 1 },
-                    if s + 1 == s_n { 0 } else { s + 1 },
-                );
                 for ss in [left, s, right] {
                     let cc = bb * s_n + ss;
                     if cc != c && !orig[cc].is_nan() {

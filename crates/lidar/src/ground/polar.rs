@@ -104,9 +104,9 @@ impl PolarGrid {
 /// points in cell `c`.
 ///
 /// Filled in steps so the caller can fuse the counting with its own pass:
-/// [`begin`](Self::begin), [`count_run`](Self::count_run) per point (or run of
-/// points in one cell), [`prefix`](Self::prefix), [`place_all`](Self::place_all) (same
-/// point order), [`finish`](Self::finish).
+/// [`begin`](Self::begin), [`count`](Self::count) per point,
+/// [`prefix`](Self::prefix), [`place_all`](Self::place_all) (same point
+/// order), [`finish`](Self::finish).
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Buckets {
     pub start: Vec<u32>,
@@ -119,11 +119,11 @@ impl Buckets {
         self.start.resize(cells + 1, 0);
     }
 
-    /// Counts `k` points of cell `c` (none for [`NO_CELL`]).
+    /// Counts a point of cell `c` (none for [`NO_CELL`]).
     #[inline(always)]
-    pub fn count_run(&mut self, c: u32, k: u32) {
+    pub fn count(&mut self, c: u32) {
         if c != NO_CELL {
-            self.start[c as usize + 1] += k;
+            self.start[c as usize + 1] += 1;
         }
     }
 
@@ -164,7 +164,7 @@ impl Buckets {
     pub fn fill(&mut self, cells: usize, cell: &[u32], z: &[f32]) {
         self.begin(cells);
         for &c in cell {
-            self.count_run(c, 1);
+            self.count(c);
         }
         self.prefix();
         self.place_all(cell, z.iter().copied());
@@ -214,18 +214,15 @@ mod tests {
     }
 
     #[test]
-    fn runs_and_gaps_bucket_like_a_stable_sort() {
+    fn cells_and_gaps_bucket_like_a_stable_sort() {
         let cell = [
             1u32, 1, NO_CELL, NO_CELL, 1, 0, 0, NO_CELL, 2, 2, 2, 0, NO_CELL,
         ];
         let z: Vec<f32> = (0..cell.len()).map(|i| i as f32).collect();
         let mut b = Buckets::default();
         b.begin(3);
-        let mut i = 0;
-        while i < cell.len() {
-            let k = cell[i..].iter().take_while(|&&c| c == cell[i]).count();
-            b.count_run(cell[i], k as u32);
-            i += k;
+        for &c in &cell {
+            b.count(c);
         }
         b.prefix();
         b.place_all(&cell, z.iter().copied());
